@@ -1,0 +1,79 @@
+// Configuration of an SPH-ALE run: plain data, no parsing. The scene reader of the
+// standalone driver (sph_ale/driver/scene.*) and the LIGGGHTS fix both fill this struct;
+// every default here is the documented default of the matching scene key.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "sph_ale/reconstruction.hpp"
+#include "sph_ale/vec.hpp"
+
+namespace sph_ale {
+
+// A rectangular block (2D) or box (3D) filled with fluid particles on a regular lattice
+// of spacing dx, cell-centred (the first particle sits dx/2 inside the block's corner).
+struct FluidBlockSpec {
+  Vec3 min = Vec3::Zero();  // m
+  Vec3 max = Vec3::Zero();  // m
+  Vec3 velocity = Vec3::Zero();  // initial velocity, m/s
+  bool hydrostatic = true;  // initial pressure rho0 g (surface - z) with surface = max along -g
+};
+
+// A wall made of surface elements. Normals point into the fluid.
+struct WallSpec {
+  enum class Kind { Box, Polygon, Stl };
+  Kind kind = Kind::Box;
+  std::string name;                 // used in output (forces CSV, VTK)
+  Vec3 min = Vec3::Zero();          // box corners, m
+  Vec3 max = Vec3::Zero();
+  bool fluid_inside = true;         // box/polygon: fluid inside (tank) or outside (obstacle)
+  std::vector<bool> open_faces;     // box: faces without elements, order -x,+x,-y,+y,-z,+z
+  std::vector<Vec3> points;         // polygon vertices (2D, counter-clockwise or not)
+  std::string file;                 // STL file
+  double scale = 1.0;               // STL scale
+  Vec3 translate = Vec3::Zero();    // STL translation, m
+  Vec3 velocity = Vec3::Zero();     // prescribed rigid translation velocity, m/s
+};
+
+// A pressure probe: pressure interpolated at a point (Shepard-normalised kernel sum).
+struct ProbeSpec {
+  std::string name;
+  Vec3 position = Vec3::Zero();
+};
+
+struct SimConfig {
+  int dimension = 2;
+  Vec3 domain_min = Vec3::Zero();  // particles leaving this box stop the run, m
+  Vec3 domain_max = Vec3::Zero();
+
+  // fluid
+  double rho0 = 1000.0;    // kg/m^3
+  double c0 = 0.0;         // m/s; 0 = 10 sqrt(2 g H_max) from the fluid blocks
+  double gamma = 7.0;
+  Vec3 gravity = Vec3(0.0, -9.81, 0.0);  // m/s^2
+
+  // numerics
+  double dx = 0.0;          // particle spacing, m (required)
+  double h_over_dx = 1.5;   // smoothing length over spacing (support 2h)
+  double cfl = 0.6;         // acoustic CFL on h / (c + |u|)
+  double force_cfl = 0.25;  // body-force limit dt <= force_cfl sqrt(h / |a|)
+  int order = 2;            // 1 = first order, 2 = MUSCL
+  Limiter limiter = Limiter::VanAlbada;
+  double t_end = 1.0;       // s
+  double max_density_ratio = 0.2;  // |rho/rho0 - 1| above this is a blow-up
+  int threads = 0;          // OpenMP threads, 0 = default
+
+  // output
+  std::string out_dir = "out";
+  double output_interval = 0.05;  // s between VTK frames and CSV rows
+  bool write_vtk = true;
+  bool progress = true;
+
+  std::vector<FluidBlockSpec> blocks;
+  std::vector<WallSpec> walls;
+  std::vector<ProbeSpec> probes;
+
+  double h() const { return h_over_dx * dx; }
+};
+
+}  // namespace sph_ale

@@ -1,0 +1,64 @@
+// Linearised Riemann solvers for the Tait fluid (acoustic / PVRS type; Toro 2009, ch. 9).
+//
+// Pair problem along the unit axis n (from left state L to right state R), with acoustic
+// impedances Z = rho c of each side:
+//   p* = (Z_R p_L + Z_L p_R + Z_L Z_R (u_L - u_R)) / (Z_L + Z_R)
+//   u* = (Z_L u_L + Z_R u_R + p_L - p_R) / (Z_L + Z_R)          (normal components)
+//   rho* = rho_Tait(p*)    (barotropic fluid: both star densities coincide)
+// The tangential velocity is taken upwind of the contact relative to the interface,
+// which moves with normal speed s = u0 . n (ALE).
+//
+// Partial Riemann problem at a wall (Dubois 2001), the wall's normal n points into the
+// fluid, the fluid state is L, the wall moves with u_w:
+//   u*_n = u_w . n,   p* = p_L + Z_L (u_w . n - u_L . n)
+// Both are exact for acoustic waves and are checked against an exact Tait Riemann solver
+// in tests/unit.
+#pragma once
+#include "sph_ale/eos.hpp"
+#include "sph_ale/vec.hpp"
+
+namespace sph_ale {
+
+struct PrimitiveState {
+  double rho;  // density, kg/m^3
+  double p;    // pressure, Pa
+  double c;    // sound speed, m/s
+  Vec3 u;      // velocity, m/s
+};
+
+struct StarState {
+  double rho;
+  double p;
+  double un;  // normal velocity of the contact
+  Vec3 u;     // full velocity in the star region (normal from the solver, tangential upwind)
+};
+
+inline StarState solve_pair_riemann(const PrimitiveState& L, const PrimitiveState& R,
+                                    const Vec3& n, double interface_speed,
+                                    const TaitEOS& eos) {
+  const double uL = L.u.dot(n);
+  const double uR = R.u.dot(n);
+  const double ZL = L.rho * L.c;
+  const double ZR = R.rho * R.c;
+  const double inv = 1.0 / (ZL + ZR);
+  StarState s;
+  s.p = (ZR * L.p + ZL * R.p + ZL * ZR * (uL - uR)) * inv;
+  s.un = (ZL * uL + ZR * uR + L.p - R.p) * inv;
+  s.rho = eos.density(s.p);
+  const Vec3& upwind = (s.un - interface_speed >= 0.0) ? L.u : R.u;
+  s.u = upwind + (s.un - upwind.dot(n)) * n;
+  return s;
+}
+
+inline StarState solve_wall_riemann(const PrimitiveState& L, const Vec3& n,
+                                    const Vec3& wall_velocity, const TaitEOS& eos) {
+  const double uw = wall_velocity.dot(n);
+  StarState s;
+  s.un = uw;
+  s.p = L.p + L.rho * L.c * (uw - L.u.dot(n));
+  s.rho = eos.density(s.p);
+  s.u = L.u + (uw - L.u.dot(n)) * n;  // inviscid slip: tangential velocity of the fluid
+  return s;
+}
+
+}  // namespace sph_ale
