@@ -1,0 +1,123 @@
+// SPH-ALE solver (Vila 1999; Marongiu et al. 2010), weakly compressible Tait fluid.
+// Per particle i, with transport velocity u0 (Lagrangian by default, u0 = u) and
+// grad_i W_ij = |W'(r)| e_ij, e_ij = (x_j - x_i)/r:
+//   dx_i/dt = u0_i
+//   dw_i/dt = w_i sum_j w_j (u0_j - u0_i).grad_i W_ij - w_i sum_b s_b (u0_b - u0_i).n_b W_ib
+//   dm_i/dt = - w_i sum_j w_j 2 rho*(u*_n - u0_ij.e_ij) |W'|
+//   d(m u)_i/dt = - w_i sum_j w_j 2 [rho* u* (u*_n - u0_ij.e_ij) + P* e_ij] |W'|
+//                 + w_i sum_b 2 s_b P*_ib n_b W_ib + m_i g
+// (rho*, u*, P*) solve the linearised Riemann problem between the MUSCL-reconstructed
+// states at the pair midpoint (pairs) or at the element centre (walls, partial Riemann).
+// Pair fluxes are evaluated once per unordered pair in a canonical order, so mass and
+// momentum are conserved to round-off. Time stepping: SSP-RK3 (rk3.hpp).
+#pragma once
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sph_ale/cell_grid.hpp"
+#include "sph_ale/config.hpp"
+#include "sph_ale/eos.hpp"
+#include "sph_ale/kernel.hpp"
+#include "sph_ale/particles.hpp"
+#include "sph_ale/riemann.hpp"
+#include "sph_ale/surface_elements.hpp"
+
+namespace sph_ale {
+
+// Moves surface elements that belong to bodies and receives their loads; the coupling
+// layer implements it. Called around every Runge-Kutta stage.
+class BoundaryMotion {
+ public:
+  virtual ~BoundaryMotion() = default;
+  // Set element positions and velocities for the stage evaluated at time t.
+  virtual void set_stage(double t, int stage, SurfaceElements& elements) = 0;
+  // Element loads of that stage are ready (elements.force, elements.pressure).
+  virtual void stage_loads(double t, int stage, double dt, const SurfaceElements& elements) = 0;
+};
+
+struct BlowUp {
+  std::size_t step = 0;
+  double time = 0.0;
+  std::size_t particle = 0;
+  std::string quantity;
+  double value = 0.0;
+  std::string message;
+};
+
+struct FluidTotals {
+  double mass = 0.0;
+  Vec3 momentum = Vec3::Zero();
+  double kinetic_energy = 0.0;
+  double max_speed = 0.0;
+  Vec3 max_position = Vec3::Constant(-1e300);
+};
+
+class Solver {
+ public:
+  explicit Solver(const SimConfig& config);
+
+  const SimConfig& config() const { return config_; }
+  const TaitEOS& eos() const { return eos_; }
+  const WendlandC2& kernel() const { return kernel_; }
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  SurfaceElements& elements() { return elements_; }
+  const SurfaceElements& elements() const { return elements_; }
+
+  double time() const { return time_; }
+  std::size_t steps() const { return steps_; }
+
+  // Evaluates the right-hand side at the current state (fills derived fields, element
+  // pressures and loads) without advancing; used at start-up and for diagnostics.
+  void evaluate(BoundaryMotion* motion = nullptr);
+
+  // One SSP-RK3 step. dt <= 0 picks the stable step (CFL and body-force limits), which is
+  // capped at max_dt. Returns the dt taken.
+  double step(double dt = 0.0, double max_dt = 1e300, BoundaryMotion* motion = nullptr);
+
+  // Stable step from the last evaluation at the start of a step.
+  double stable_dt() const;
+
+  // Checks the state after a step; on failure the caller may restore_step_start().
+  std::optional<BlowUp> check_state() const;
+  void restore_step_start();
+
+  FluidTotals totals() const;
+  double probe_pressure(const Vec3& position) const;  // Shepard-normalised kernel sum
+  double max_speed_seen() const { return max_speed_seen_; }
+
+ private:
+  void update_derived();
+  void build_neighbours();
+  void compute_gradients();
+  void compute_fluxes();
+  void compute_element_loads();
+  void rhs(double t, int stage, double dt, BoundaryMotion* motion);
+  PrimitiveState wall_side_state(std::size_t i, const Vec3& at) const;
+  PrimitiveState state_from(double p, const Vec3& u) const;
+
+  SimConfig config_;
+  TaitEOS eos_;
+  WendlandC2 kernel_;
+  Particles particles_;
+  SurfaceElements elements_;
+  std::vector<Vec3> element_x0_;
+
+  CellGrid particle_grid_, element_grid_;
+  // CSR neighbour lists (capacity reused between stages)
+  std::vector<std::size_t> pair_start_, pair_j_;
+  std::vector<Vec3> pair_grad_;  // grad_i W_ij
+  std::vector<std::size_t> wall_start_, wall_b_;
+  std::vector<double> wall_w_;   // W_ib
+  std::vector<std::size_t> count_;
+  std::vector<double> p_spread_, u_spread_;
+
+  double time_ = 0.0;
+  std::size_t steps_ = 0;
+  double max_signal_ = 0.0, max_accel_ = 0.0;
+  double max_speed_seen_ = 0.0;
+};
+
+}  // namespace sph_ale

@@ -1,0 +1,48 @@
+// Boundary surface elements (Marongiu et al. 2010): centre x_b, unit normal n_b pointing
+// into the fluid, area s_b (length in 2D), velocity u_b and the owner (a wall or a body).
+// Each stage the solver fills the element pressure (paper eq. 4)
+//   P_b = sum_j 2 w_j P*_bj W_bj
+// and its load on the owner (eq. 5) F_b = - s_b P_b n_b. The same partial-Riemann values
+// enter the fluid momentum, so fluid and walls exchange momentum exactly.
+#pragma once
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "sph_ale/vec.hpp"
+
+namespace sph_ale {
+
+struct SurfaceElements {
+  std::vector<Vec3> x;         // centre, m
+  std::vector<Vec3> n;         // unit normal into the fluid
+  std::vector<double> area;    // m^2 (m in 2D)
+  std::vector<Vec3> u;         // velocity, m/s
+  std::vector<int> owner;      // index into owner_names
+  std::vector<double> pressure;  // P_b, Pa (output)
+  std::vector<Vec3> force;       // -s_b P_b n_b, N (N/m in 2D)
+
+  std::vector<std::string> owner_names;
+
+  std::size_t size() const { return x.size(); }
+
+  int add_owner(const std::string& name) {
+    owner_names.push_back(name);
+    return static_cast<int>(owner_names.size()) - 1;
+  }
+
+  void add(const Vec3& centre, const Vec3& normal, double a, const Vec3& velocity, int who) {
+    x.push_back(centre); n.push_back(normal.normalized()); area.push_back(a);
+    u.push_back(velocity); owner.push_back(who); pressure.push_back(0.0);
+    force.push_back(Vec3::Zero());
+  }
+
+  // Total load on each owner.
+  std::vector<Vec3> owner_forces() const {
+    std::vector<Vec3> f(owner_names.size(), Vec3::Zero());
+    for (std::size_t b = 0; b < size(); ++b) f[owner[b]] += force[b];
+    return f;
+  }
+};
+
+}  // namespace sph_ale

@@ -1,0 +1,216 @@
+#include "sph_ale/simulation.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "sph_ale/solver.hpp"
+#include "sph_ale/vtk_output.hpp"
+
+namespace sph_ale {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+nlohmann::json vec_json(const Vec3& v, int dim) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int d = 0; d < dim; ++d) a.push_back(v[d]);
+  return a;
+}
+
+class CsvSeries {
+ public:
+  CsvSeries(const std::string& path, const std::vector<std::string>& columns) : out_(path) {
+    out_.precision(10);
+    for (std::size_t k = 0; k < columns.size(); ++k) out_ << (k ? "," : "") << columns[k];
+    out_ << "\n";
+  }
+  void row(const std::vector<double>& values) {
+    for (std::size_t k = 0; k < values.size(); ++k) out_ << (k ? "," : "") << values[k];
+    out_ << "\n";
+    out_.flush();
+  }
+ private:
+  std::ofstream out_;
+};
+
+}  // namespace
+
+RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name) {
+  const auto t_setup = Clock::now();
+  Solver solver(config);  // throws on bad geometry before any output exists
+  const SimConfig& cfg = solver.config();
+  const int dim = cfg.dimension;
+
+  fs::create_directories(cfg.out_dir);
+  const std::string dir = cfg.out_dir;
+  fs::remove(dir + "/summary.json");  // never leave a stale result beside a new run
+
+  std::vector<std::string> fluid_cols = {"t", "step", "dt", "kinetic_energy", "mass", "momentum_x",
+                                         "momentum_y", "momentum_z", "front_x", "max_speed"};
+  CsvSeries fluid_csv(dir + "/fluid.csv", fluid_cols);
+  std::vector<std::string> wall_cols = {"t"};
+  for (const auto& name : solver.elements().owner_names)
+    for (const char* c : {"_fx", "_fy", "_fz"}) wall_cols.push_back(name + c);
+  CsvSeries walls_csv(dir + "/walls.csv", wall_cols);
+  std::vector<std::string> probe_cols = {"t"};
+  for (const auto& p : cfg.probes) probe_cols.push_back(p.name);
+  CsvSeries probes_csv(dir + "/probes.csv", probe_cols);
+  PvdSeries fluid_pvd(dir, "fluid", "vtu"), walls_pvd(dir, "walls", "vtp");
+
+  solver.evaluate();
+  const FluidTotals initial = solver.totals();
+  double last_dt = 0.0;
+  std::vector<double> probe_max(cfg.probes.size(), -1e300), probe_tmax(cfg.probes.size(), 0.0);
+
+  auto write_frame = [&](bool vtk) {
+    const FluidTotals tot = solver.totals();
+    fluid_csv.row({solver.time(), double(solver.steps()), last_dt, tot.kinetic_energy, tot.mass,
+                   tot.momentum.x(), tot.momentum.y(), tot.momentum.z(), tot.max_position.x(),
+                   tot.max_speed});
+    std::vector<double> wr = {solver.time()};
+    for (const Vec3& f : solver.elements().owner_forces())
+      for (int d = 0; d < 3; ++d) wr.push_back(f[d]);
+    walls_csv.row(wr);
+    if (vtk && cfg.write_vtk) {
+      write_particles_vtu(dir + "/" + fluid_pvd.next_frame(solver.time()), solver.particles());
+      fluid_pvd.finish_frame();
+      write_elements_vtp(dir + "/" + walls_pvd.next_frame(solver.time()), solver.elements());
+      walls_pvd.finish_frame();
+    }
+  };
+  auto sample_probes = [&]() {
+    std::vector<double> pr = {solver.time()};
+    for (std::size_t k = 0; k < cfg.probes.size(); ++k) {
+      const double p = solver.probe_pressure(cfg.probes[k].position);
+      pr.push_back(p);
+      if (p > probe_max[k]) { probe_max[k] = p; probe_tmax[k] = solver.time(); }
+    }
+    if (!cfg.probes.empty()) probes_csv.row(pr);
+  };
+
+  write_frame(true);
+  sample_probes();
+  const double setup_s = seconds_since(t_setup);
+
+  const auto t_run = Clock::now();
+  auto last_progress = t_run;
+  double next_output = cfg.output_interval;
+  // probes sample more often than frames: 20 samples per output interval
+  const double probe_interval = cfg.output_interval / 20.0;
+  double next_probe = probe_interval;
+  double dt_min = 1e300, dt_max = 0.0;
+  bool warned_c0 = false;
+  RunOutcome outcome;
+  std::string status = "completed";
+  nlohmann::json blowup_json;
+  const double eps = 1e-12 * cfg.t_end;
+
+  while (solver.time() < cfg.t_end - eps) {
+    last_dt = solver.step(0.0, cfg.t_end - solver.time());
+    dt_min = std::min(dt_min, last_dt);
+    dt_max = std::max(dt_max, last_dt);
+    if (auto bad = solver.check_state()) {
+      solver.restore_step_start();
+      status = "blow_up";
+      outcome.exit_code = 3;
+      outcome.message = bad->message + "; the last good state (step " +
+                        std::to_string(bad->step - 1) + ") is in " + dir + "/blowup_last_good.vtu";
+      write_particles_vtu(dir + "/blowup_last_good.vtu", solver.particles());
+      blowup_json = {{"step", bad->step}, {"time_s", bad->time}, {"particle", bad->particle},
+                     {"quantity", bad->quantity}, {"value", bad->value}, {"message", bad->message}};
+      break;
+    }
+    if (!warned_c0 && solver.max_speed_seen() > 0.1 * cfg.c0) {
+      warned_c0 = true;
+      std::cerr << "warning: speed " << solver.max_speed_seen() << " m/s exceeds c0/10 = "
+                << 0.1 * cfg.c0 << " m/s at t = " << solver.time()
+                << " s: density variations may exceed 1 % (raise fluid.c0)\n";
+    }
+    if (!cfg.probes.empty() && solver.time() >= next_probe - eps) {
+      sample_probes();
+      next_probe += probe_interval;
+    }
+    if (solver.time() >= next_output - eps || solver.time() >= cfg.t_end - eps) {
+      write_frame(true);
+      while (next_output <= solver.time() + eps) next_output += cfg.output_interval;
+    }
+    if (cfg.progress && seconds_since(last_progress) > 5.0) {
+      last_progress = Clock::now();
+      const double el = seconds_since(t_run);
+      const double frac = solver.time() / cfg.t_end;
+      std::fprintf(stderr, "t = %.4g / %.4g s (%.0f %%), step %zu, dt %.3g s, elapsed %.0f s, ETA %.0f s\n",
+                   solver.time(), cfg.t_end, 100 * frac, solver.steps(), last_dt, el,
+                   frac > 0 ? el * (1 - frac) / frac : 0.0);
+    }
+  }
+  const double wall_s = seconds_since(t_run);
+
+  const FluidTotals fin = solver.totals();
+  const double psteps = double(solver.particles().size()) * double(solver.steps());
+  nlohmann::json metrics;
+  metrics["front_x_m"] = fin.max_position.x();
+  metrics["max_speed_m_s"] = fin.max_speed;
+  metrics["max_speed_seen_m_s"] = solver.max_speed_seen();
+  metrics["kinetic_energy_J"] = fin.kinetic_energy;
+  metrics["mass_relative_change"] = (fin.mass - initial.mass) / initial.mass;
+  metrics["momentum_final"] = vec_json(fin.momentum, dim);
+  nlohmann::json walls = nlohmann::json::object();
+  const auto forces = solver.elements().owner_forces();
+  for (std::size_t k = 0; k < forces.size(); ++k)
+    walls[solver.elements().owner_names[k]] = {{"force_N", vec_json(forces[k], dim)}};
+  metrics["walls"] = walls;
+  nlohmann::json probes = nlohmann::json::object();
+  for (std::size_t k = 0; k < cfg.probes.size(); ++k)
+    probes[cfg.probes[k].name] = {{"pressure_final_Pa", solver.probe_pressure(cfg.probes[k].position)},
+                                  {"pressure_max_Pa", probe_max[k]},
+                                  {"time_of_max_s", probe_tmax[k]}};
+  metrics["probes"] = probes;
+
+  nlohmann::json summary = {
+      {"scene", scene_name},
+      {"status", status},
+      {"dimension", dim},
+      {"dx", cfg.dx},
+      {"h_over_dx", cfg.h_over_dx},
+      {"c0", cfg.c0},
+      {"cfl", cfg.cfl},
+      {"order", cfg.order},
+      {"particles", solver.particles().size()},
+      {"surface_elements", solver.elements().size()},
+      {"steps", solver.steps()},
+      {"simulated_time_s", solver.time()},
+      {"dt_min_s", dt_min < 1e300 ? dt_min : 0.0},
+      {"dt_max_s", dt_max},
+      {"setup_s", setup_s},
+      {"wall_s", wall_s},
+      {"threads", omp_get_max_threads()},
+      {"particle_steps_per_s", wall_s > 0 ? psteps / wall_s : 0.0},
+      {"c0_warning", warned_c0},
+      {"metrics", metrics},
+  };
+  if (!blowup_json.is_null()) summary["blow_up"] = blowup_json;
+  {
+    std::ofstream out(dir + "/summary.json.tmp");
+    out << summary.dump(2) << "\n";
+  }
+  fs::rename(dir + "/summary.json.tmp", dir + "/summary.json");
+  if (outcome.exit_code == 0)
+    outcome.message = "completed " + std::to_string(solver.steps()) + " steps, t = " +
+                      std::to_string(solver.time()) + " s, wall " + std::to_string(wall_s) +
+                      " s; output in " + dir;
+  return outcome;
+}
+
+}  // namespace sph_ale

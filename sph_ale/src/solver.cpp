@@ -1,0 +1,443 @@
+#include "sph_ale/solver.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "sph_ale/fluid_init.hpp"
+#include "sph_ale/rk3.hpp"
+#include "sph_ale/wall_geometry.hpp"
+
+namespace sph_ale {
+
+namespace {
+double automatic_c0(const SimConfig& cfg) {
+  const double g = cfg.gravity.norm();
+  double H = 0.0;
+  if (g > 0.0) {
+    const Vec3 down = cfg.gravity / g;
+    for (const auto& b : cfg.blocks) H = std::max(H, std::abs((b.max - b.min).dot(down)));
+  }
+  return 10.0 * std::sqrt(2.0 * g * H);
+}
+}  // namespace
+
+Solver::Solver(const SimConfig& config)
+    : config_(config), kernel_(config.dimension, config.h()) {
+  if (config_.dimension != 2 && config_.dimension != 3)
+    throw std::invalid_argument("dimension must be 2 or 3, got " + std::to_string(config_.dimension));
+  if (!(config_.dx > 0.0)) throw std::invalid_argument("numerics.dx must be > 0");
+  if (config_.c0 <= 0.0) config_.c0 = automatic_c0(config_);
+  if (!(config_.c0 > 0.0))
+    throw std::invalid_argument("fluid.c0 = 0 (automatic) needs gravity and a fluid column; set fluid.c0");
+  if (config_.threads > 0) omp_set_num_threads(config_.threads);
+  eos_.rho0 = config_.rho0;
+  eos_.c0 = config_.c0;
+  eos_.gamma = config_.gamma;
+
+  fill_fluid_blocks(config_, eos_, particles_);
+  if (particles_.size() == 0) throw std::invalid_argument("the fluid blocks hold no particle at this dx");
+
+  for (const WallSpec& w : config_.walls) {
+    const int owner = elements_.add_owner(w.name);
+    switch (w.kind) {
+      case WallSpec::Kind::Box:
+        add_box(elements_, owner, config_.dimension, w.min, w.max, w.fluid_inside, w.open_faces,
+                config_.dx, w.velocity);
+        break;
+      case WallSpec::Kind::Polygon:
+        add_polygon(elements_, owner, w.points, w.fluid_inside, config_.dx, w.velocity);
+        break;
+      case WallSpec::Kind::Stl: {
+        TriangleMesh mesh = read_stl(w.file);
+        for (auto& tri : mesh.triangles)
+          for (Vec3& v : tri) v = v * w.scale + w.translate;
+        add_triangle_mesh(elements_, owner, mesh, w.fluid_inside, config_.dx, w.velocity);
+        break;
+      }
+    }
+  }
+  element_x0_ = elements_.x;
+
+  const double support = kernel_.support();
+  const Vec3 pad = Vec3::Constant(support);
+  particle_grid_.configure(config_.dimension, config_.domain_min - pad, config_.domain_max + pad, support);
+  element_grid_.configure(config_.dimension, config_.domain_min - pad, config_.domain_max + pad, support);
+}
+
+PrimitiveState Solver::state_from(double p, const Vec3& u) const {
+  const double rho = eos_.density(p);
+  return PrimitiveState{rho, p, eos_.sound_speed(rho), u};
+}
+
+void Solver::update_derived() {
+  Particles& P = particles_;
+  const std::size_t n = P.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    P.rho[i] = P.m[i] / P.w[i];
+    P.p[i] = eos_.pressure(P.rho[i]);
+    P.c[i] = eos_.sound_speed(P.rho[i]);
+    P.u[i] = P.mom[i] / P.m[i];
+    P.u0[i] = P.u[i];  // Lagrangian transport; an ALE shifting correction goes here
+  }
+}
+
+void Solver::build_neighbours() {
+  Particles& P = particles_;
+  const std::size_t n = P.size();
+  const double support = kernel_.support();
+  const double s2 = support * support;
+  particle_grid_.build(P.x);
+  element_grid_.build(elements_.x);
+  count_.resize(2 * n);
+  pair_start_.resize(n + 1);
+  wall_start_.resize(n + 1);
+
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t np = 0, nw = 0;
+    const Vec3 xi = P.x[i];
+    particle_grid_.for_each_near(xi, [&](std::size_t j) {
+      if (j != i && (P.x[j] - xi).squaredNorm() < s2) ++np;
+    });
+    element_grid_.for_each_near(xi, [&](std::size_t b) {
+      if ((elements_.x[b] - xi).squaredNorm() < s2) ++nw;
+    });
+    count_[i] = np;
+    count_[n + i] = nw;
+  }
+  pair_start_[0] = 0;
+  wall_start_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    pair_start_[i + 1] = pair_start_[i] + count_[i];
+    wall_start_[i + 1] = wall_start_[i] + count_[n + i];
+  }
+  pair_j_.resize(pair_start_[n]);
+  pair_grad_.resize(pair_start_[n]);
+  wall_b_.resize(wall_start_[n]);
+  wall_w_.resize(wall_start_[n]);
+
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t k = pair_start_[i];
+    const Vec3 xi = P.x[i];
+    particle_grid_.for_each_near(xi, [&](std::size_t j) {
+      const Vec3 d = P.x[j] - xi;
+      const double r2 = d.squaredNorm();
+      if (j == i || r2 >= s2) return;
+      const double r = std::sqrt(r2);
+      pair_j_[k] = j;
+      pair_grad_[k] = (-kernel_.derivative(r) / r) * d;  // |W'| e_ij
+      ++k;
+    });
+    std::size_t kb = wall_start_[i];
+    element_grid_.for_each_near(xi, [&](std::size_t b) {
+      const double r2 = (elements_.x[b] - xi).squaredNorm();
+      if (r2 >= s2) return;
+      wall_b_[kb] = b;
+      wall_w_[kb] = kernel_.value(std::sqrt(r2));
+      ++kb;
+    });
+  }
+}
+
+void Solver::compute_gradients() {
+  Particles& P = particles_;
+  const std::size_t n = P.size();
+  p_spread_.resize(n);
+  u_spread_.resize(n);
+  const int dim = config_.dimension;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    Mat3 M = Mat3::Zero();
+    Vec3 gp = Vec3::Zero();
+    Mat3 gu = Mat3::Zero();
+    double ps = 0.0, us = 0.0;
+    for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+      const std::size_t j = pair_j_[k];
+      const Vec3 gw = P.w[j] * pair_grad_[k];
+      const double dp = P.p[j] - P.p[i];
+      const Vec3 du = P.u[j] - P.u[i];
+      M += (P.x[j] - P.x[i]) * gw.transpose();
+      gp += dp * gw;
+      gu += du * gw.transpose();
+      ps = std::max(ps, std::abs(dp));
+      us = std::max(us, du.norm());
+    }
+    // Renormalised gradient (Randles & Libersky 1996): exact for linear fields where the
+    // correction matrix is well conditioned; first order (zero slope) where it is not
+    // (free surface, isolated particles).
+    if (dim == 2) M(2, 2) = 1.0;
+    const double det = M.determinant();
+    if (det > 0.2) {
+      const Mat3 Minv = M.inverse();
+      // grad f = Minv^T-free form: sum w_j df (x)gw = M^T grad f for linear f
+      P.grad_p[i] = Minv.transpose() * gp;
+      P.grad_u[i] = gu * Minv;
+    } else {
+      P.grad_p[i].setZero();
+      P.grad_u[i].setZero();
+    }
+    p_spread_[i] = ps;
+    u_spread_[i] = us;
+  }
+}
+
+PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
+  const Particles& P = particles_;
+  if (config_.order < 2) return PrimitiveState{P.rho[i], P.p[i], P.c[i], P.u[i]};
+  const Vec3 d = at - P.x[i];
+  double dp = P.grad_p[i].dot(d);
+  Vec3 du = P.grad_u[i] * d;
+  // bounded by the spread of the neighbour values (no new extrema beyond the stencil's)
+  if (std::abs(dp) > p_spread_[i]) dp = std::copysign(p_spread_[i], dp);
+  const double dun = du.norm();
+  if (dun > u_spread_[i]) du *= u_spread_[i] / dun;
+  return state_from(P.p[i] + dp, P.u[i] + du);
+}
+
+void Solver::compute_fluxes() {
+  Particles& P = particles_;
+  const std::size_t n = P.size();
+  const bool muscl = config_.order >= 2;
+  const Limiter lim = config_.limiter;
+  const Vec3 g = config_.gravity;
+  const SurfaceElements& E = elements_;
+
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    double dm = 0.0, dw = 0.0;
+    Vec3 dmom = Vec3::Zero();
+    const double wi = P.w[i];
+    for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+      const std::size_t j = pair_j_[k];
+      const Vec3& gw = pair_grad_[k];  // |W'| e_ij
+      dw += P.w[j] * (P.u0[j] - P.u0[i]).dot(gw);
+      // canonical order: a = min(i, j) is the left state, e from a to b
+      const bool i_left = i < j;
+      const std::size_t a = i_left ? i : j, b = i_left ? j : i;
+      const Vec3 rab = P.x[b] - P.x[a];
+      const Vec3 e = rab.normalized();
+      PrimitiveState L, R;
+      if (muscl) {
+        const double pL = P.p[a] + limited_increment(0.5 * P.grad_p[a].dot(rab), 0.5 * (P.p[b] - P.p[a]), lim);
+        const double pR = P.p[b] + limited_increment(-0.5 * P.grad_p[b].dot(rab), 0.5 * (P.p[a] - P.p[b]), lim);
+        const Vec3 ga = 0.5 * (P.grad_u[a] * rab), gb = -0.5 * (P.grad_u[b] * rab);
+        const Vec3 half = 0.5 * (P.u[b] - P.u[a]);
+        Vec3 uL, uR;
+        for (int c = 0; c < 3; ++c) {
+          uL[c] = P.u[a][c] + limited_increment(ga[c], half[c], lim);
+          uR[c] = P.u[b][c] + limited_increment(gb[c], -half[c], lim);
+        }
+        L = state_from(pL, uL);
+        R = state_from(pR, uR);
+      } else {
+        L = PrimitiveState{P.rho[a], P.p[a], P.c[a], P.u[a]};
+        R = PrimitiveState{P.rho[b], P.p[b], P.c[b], P.u[b]};
+      }
+      const double s = 0.5 * (P.u0[a] + P.u0[b]).dot(e);
+      const StarState st = solve_pair_riemann(L, R, e, s, eos_);
+      const double rel = st.un - s;
+      const double fm = st.rho * rel;
+      const Vec3 fmom = st.rho * rel * st.u + st.p * e;
+      // flux from a to b along e; i == a loses it, i == b gains it
+      const double scale = 2.0 * P.w[j] * gw.norm() * (i_left ? -1.0 : 1.0);
+      dm += scale * fm;
+      dmom += scale * fmom;
+    }
+    // boundary surface elements: partial Riemann problems
+    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
+      const std::size_t bidx = wall_b_[k];
+      const double W = wall_w_[k];
+      const PrimitiveState L = wall_side_state(i, E.x[bidx]);
+      const StarState st = solve_wall_riemann(L, E.n[bidx], E.u[bidx], eos_);
+      dmom += 2.0 * E.area[bidx] * W * st.p * E.n[bidx];
+      dw -= E.area[bidx] * (E.u[bidx] - P.u0[i]).dot(E.n[bidx]) * W;
+    }
+    P.dm_dt[i] = wi * dm;
+    P.dmom_dt[i] = wi * dmom + P.m[i] * g;
+    P.dw_dt[i] = wi * dw;
+    P.dx_dt[i] = P.u0[i];
+  }
+}
+
+void Solver::compute_element_loads() {
+  SurfaceElements& E = elements_;
+  const Particles& P = particles_;
+  const std::size_t nb = E.size();
+  const double s2 = kernel_.support() * kernel_.support();
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::size_t b = 0; b < nb; ++b) {
+    double pb = 0.0;
+    particle_grid_.for_each_near(E.x[b], [&](std::size_t i) {
+      const double r2 = (P.x[i] - E.x[b]).squaredNorm();
+      if (r2 >= s2) return;
+      const double W = kernel_.value(std::sqrt(r2));
+      const PrimitiveState L = wall_side_state(i, E.x[b]);
+      const StarState st = solve_wall_riemann(L, E.n[b], E.u[b], eos_);
+      pb += 2.0 * P.w[i] * st.p * W;
+    });
+    E.pressure[b] = pb;
+    E.force[b] = -E.area[b] * pb * E.n[b];
+  }
+}
+
+void Solver::rhs(double t, int stage, double dt, BoundaryMotion* motion) {
+  if (motion) motion->set_stage(t, stage, elements_);
+  update_derived();
+  build_neighbours();
+  if (config_.order >= 2) compute_gradients();
+  compute_fluxes();
+  compute_element_loads();
+  if (motion) motion->stage_loads(t, stage, dt, elements_);
+}
+
+void Solver::evaluate(BoundaryMotion* motion) {
+  rhs(time_, 0, 0.0, motion);
+  const Particles& P = particles_;
+  double sig = 0.0, acc = 0.0, vmax = 0.0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double v = P.u[i].norm();
+    vmax = std::max(vmax, v);
+    sig = std::max(sig, P.c[i] + v);
+    acc = std::max(acc, (P.dmom_dt[i] / P.m[i]).norm());
+  }
+  max_signal_ = sig;
+  max_accel_ = acc;
+  max_speed_seen_ = std::max(max_speed_seen_, vmax);
+}
+
+double Solver::stable_dt() const {
+  const double h = kernel_.h();
+  double dt = config_.cfl * h / std::max(max_signal_, 1e-300);
+  if (max_accel_ > 0.0) dt = std::min(dt, config_.force_cfl * std::sqrt(h / max_accel_));
+  return dt;
+}
+
+double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
+  Particles& P = particles_;
+  const std::size_t n = P.size();
+  P.x0 = P.x; P.w0 = P.w; P.m0 = P.m; P.mom0 = P.mom;
+  element_x0_ = elements_.x;
+
+  for (std::size_t s = 0; s < kSSPRK3.size(); ++s) {
+    const RK3Stage& c = kSSPRK3[s];
+    const double t_stage = time_ + c.c_time * (s == 0 ? 0.0 : dt);
+    if (s == 0) {
+      evaluate(motion);
+      if (dt <= 0.0) dt = stable_dt();
+      dt = std::min(dt, max_dt);
+    } else {
+      // prescribed wall velocities translate the elements through the stage
+      for (std::size_t b = 0; b < elements_.size(); ++b)
+        elements_.x[b] = element_x0_[b] + c.c_time * dt * elements_.u[b];
+      rhs(t_stage, static_cast<int>(s), dt, motion);
+    }
+    const double a0 = c.a0, a1 = c.a1;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      P.x[i] = a0 * P.x0[i] + a1 * (P.x[i] + dt * P.dx_dt[i]);
+      P.w[i] = a0 * P.w0[i] + a1 * (P.w[i] + dt * P.dw_dt[i]);
+      P.m[i] = a0 * P.m0[i] + a1 * (P.m[i] + dt * P.dm_dt[i]);
+      P.mom[i] = a0 * P.mom0[i] + a1 * (P.mom[i] + dt * P.dmom_dt[i]);
+    }
+  }
+  for (std::size_t b = 0; b < elements_.size(); ++b)
+    elements_.x[b] = element_x0_[b] + dt * elements_.u[b];
+  time_ += dt;
+  ++steps_;
+  return dt;
+}
+
+std::optional<BlowUp> Solver::check_state() const {
+  const Particles& P = particles_;
+  const double tol = config_.max_density_ratio;
+  const double vmax = config_.c0;  // Mach 1 ends the weakly compressible model
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    BlowUp b;
+    b.step = steps_;
+    b.time = time_;
+    b.particle = i;
+    const double rho = P.m[i] / P.w[i];
+    const Vec3 u = P.mom[i] / P.m[i];
+    if (!P.x[i].allFinite() || !std::isfinite(rho) || !u.allFinite()) {
+      b.quantity = "NaN";
+      b.value = rho;
+    } else if (P.w[i] <= 0.0 || P.m[i] <= 0.0) {
+      b.quantity = "volume";
+      b.value = P.w[i];
+    } else if (std::abs(rho / config_.rho0 - 1.0) > tol) {
+      b.quantity = "density";
+      b.value = rho;
+    } else if (u.norm() > vmax) {
+      b.quantity = "speed";
+      b.value = u.norm();
+    } else {
+      bool outside = false;
+      for (int d = 0; d < config_.dimension; ++d)
+        outside = outside || P.x[i][d] < config_.domain_min[d] || P.x[i][d] > config_.domain_max[d];
+      if (!outside) continue;
+      b.quantity = "position";
+      b.value = 0.0;
+    }
+    std::ostringstream msg;
+    msg.precision(6);
+    msg << "blow-up at step " << b.step << " (t = " << b.time << " s): particle " << i << " at ("
+        << P.x[i].x() << ", " << P.x[i].y() << ", " << P.x[i].z() << ") ";
+    if (b.quantity == "density")
+      msg << "density " << rho << " kg/m^3 deviates from rho0 = " << config_.rho0
+          << " by more than numerics.max_density_ratio = " << tol;
+    else if (b.quantity == "speed")
+      msg << "speed " << u.norm() << " m/s exceeds the sound speed c0 = " << config_.c0 << " m/s";
+    else if (b.quantity == "position")
+      msg << "left the domain";
+    else if (b.quantity == "volume")
+      msg << "has a non-positive volume " << P.w[i];
+    else
+      msg << "has a non-finite position, density or velocity";
+    b.message = msg.str();
+    return b;
+  }
+  return std::nullopt;
+}
+
+void Solver::restore_step_start() {
+  Particles& P = particles_;
+  P.x = P.x0; P.w = P.w0; P.m = P.m0; P.mom = P.mom0;
+  elements_.x = element_x0_;
+}
+
+FluidTotals Solver::totals() const {
+  const Particles& P = particles_;
+  FluidTotals t;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    t.mass += P.m[i];
+    t.momentum += P.mom[i];
+    const Vec3 u = P.mom[i] / P.m[i];
+    t.kinetic_energy += 0.5 * P.m[i] * u.squaredNorm();
+    t.max_speed = std::max(t.max_speed, u.norm());
+    t.max_position = t.max_position.cwiseMax(P.x[i]);
+  }
+  return t;
+}
+
+double Solver::probe_pressure(const Vec3& position) const {
+  const Particles& P = particles_;
+  const double s2 = kernel_.support() * kernel_.support();
+  double num = 0.0, den = 0.0;
+  // the grid was built at the last stage; positions moved since by at most one step
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double r2 = (P.x[i] - position).squaredNorm();
+    if (r2 >= s2) continue;
+    const double W = kernel_.value(std::sqrt(r2));
+    num += P.w[i] * P.p[i] * W;
+    den += P.w[i] * W;
+  }
+  return den > 0.0 ? num / den : 0.0;
+}
+
+}  // namespace sph_ale
