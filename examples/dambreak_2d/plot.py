@@ -5,7 +5,8 @@
 
 Reads OUT_DIR/fluid.csv (front_x = largest x of the fluid particles, m), makes
 T = t sqrt(2 g / a) and Z = (front_x - x0) / a with the column's width a, back wall x0 and
-g taken from the scene (default: examples/dambreak_2d/dambreak.toml: a = 1 m, x0 = 0),
+g taken from the scene (--scene, else the summary's scene file, else
+examples/dambreak_2d/dambreak.toml: a = 1 m, x0 = 0),
 compares with Martin & Moyce (1952) and Koshizuka & Oka (1996) for T <= 2.5, writes
 OUT_DIR/front.png and OUT_DIR/front_errors.json and prints the errors as JSON.
 
@@ -29,11 +30,21 @@ import matplotlib.pyplot as plt  # noqa: E402
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("out_dir", type=Path, help="output folder of sph-ale run")
-    ap.add_argument("--scene", type=Path, default=HERE / "dambreak.toml",
-                    help="scene file for the column geometry (default: %(default)s)")
+    ap.add_argument("--scene", type=Path, default=None,
+                    help="scene file for the column geometry (default: the summary's "
+                         "scene if it is a file, else examples/dambreak_2d/dambreak.toml)")
     args = ap.parse_args(argv)
 
-    col = dambreak.scene_column(args.scene)
+    scene = args.scene
+    if scene is None:
+        scene = HERE / "dambreak.toml"
+        try:
+            s = outputs.read_summary(args.out_dir).get("scene")
+            if isinstance(s, str) and s.endswith(".toml") and Path(s).is_file():
+                scene = Path(s)
+        except (OSError, ValueError):
+            pass
+    col = dambreak.scene_column(scene)
     fluid = outputs.read_fluid_csv(args.out_dir)
     T, Z = dambreak.nondimensional_front(fluid["t"], fluid["front_x"], a=col["a"], g=col["g"],
                                          x0=col["x0"])
@@ -52,7 +63,7 @@ def main(argv=None) -> int:
     fig.savefig(png, dpi=120)
     plt.close(fig)
 
-    report = {"a_m": col["a"], "g": col["g"], "x0_m": col["x0"],
+    report = {"scene": str(scene), "a_m": col["a"], "g": col["g"], "x0_m": col["x0"],
               "shift_convention": "simulation compared as Z_sim(T - shift); "
                                   "positive shift = simulation leads the experiment",
               "errors": errors, "png": str(png)}

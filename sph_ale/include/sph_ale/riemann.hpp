@@ -4,7 +4,8 @@
 // impedances Z = rho c of each side:
 //   p* = (Z_R p_L + Z_L p_R + Z_L Z_R (u_L - u_R)) / (Z_L + Z_R)
 //   u* = (Z_L u_L + Z_R u_R + p_L - p_R) / (Z_L + Z_R)          (normal components)
-//   rho* = rho_Tait(p*)    (barotropic fluid: both star densities coincide)
+//   rho* = rho_K + (p* - p_K) / c_K^2 on the upwind side K (the Tait EOS linearised
+//          about that side, consistent with the acoustic solver; no pow() per pair)
 // The tangential velocity is taken upwind of the contact relative to the interface,
 // which moves with normal speed s = u0 . n (ALE).
 //
@@ -44,9 +45,11 @@ inline StarState solve_pair_riemann(const PrimitiveState& L, const PrimitiveStat
   StarState s;
   s.p = (ZR * L.p + ZL * R.p + ZL * ZR * (uL - uR)) * inv;
   s.un = (ZL * uL + ZR * uR + L.p - R.p) * inv;
-  s.rho = eos.density(s.p);
-  const Vec3& upwind = (s.un - interface_speed >= 0.0) ? L.u : R.u;
-  s.u = upwind + (s.un - upwind.dot(n)) * n;
+  const bool left = s.un - interface_speed >= 0.0;
+  const PrimitiveState& K = left ? L : R;
+  s.rho = K.rho + (s.p - K.p) / (K.c * K.c);
+  s.u = K.u + (s.un - K.u.dot(n)) * n;
+  (void)eos;
   return s;
 }
 
@@ -56,7 +59,8 @@ inline StarState solve_wall_riemann(const PrimitiveState& L, const Vec3& n,
   StarState s;
   s.un = uw;
   s.p = L.p + L.rho * L.c * (uw - L.u.dot(n));
-  s.rho = eos.density(s.p);
+  s.rho = L.rho + (s.p - L.p) / (L.c * L.c);
+  (void)eos;
   s.u = L.u + (uw - L.u.dot(n)) * n;  // inviscid slip: tangential velocity of the fluid
   return s;
 }

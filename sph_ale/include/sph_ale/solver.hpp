@@ -96,7 +96,7 @@ class Solver {
   void compute_element_loads();
   void rhs(double t, int stage, double dt, BoundaryMotion* motion);
   PrimitiveState wall_side_state(std::size_t i, const Vec3& at) const;
-  PrimitiveState state_from(double p, const Vec3& u) const;
+  void compute_wall_factors();
 
   SimConfig config_;
   TaitEOS eos_;
@@ -110,9 +110,10 @@ class Solver {
   std::vector<std::size_t> pair_start_, pair_j_;
   std::vector<Vec3> pair_grad_;  // grad_i W_ij
   std::vector<std::size_t> wall_start_, wall_b_;
-  std::vector<double> wall_w_;   // W_ib
+  std::vector<double> wall_w_;   // W_ib times the consistency factor
   std::vector<std::size_t> count_;
   std::vector<double> p_spread_, u_spread_;
+  std::vector<double> wall_pstar_;  // P* of each particle-element pair
 
   double time_ = 0.0;
   std::size_t steps_ = 0;

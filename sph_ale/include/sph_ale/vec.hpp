@@ -2,6 +2,9 @@
 // z = 0, so one code path serves both dimensions.
 #pragma once
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/Cholesky>
 
 namespace sph_ale {
 using Vec3 = Eigen::Vector3d;
