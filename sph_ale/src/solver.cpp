@@ -71,7 +71,9 @@ Solver::Solver(const SimConfig& config)
 void Solver::update_derived() {
   Particles& P = particles_;
   const std::size_t n = P.size();
-#pragma omp parallel for schedule(static)
+  // below a few thousand particles thread start-up and barriers cost more than they save
+  parallel_ = n >= 3000;
+#pragma omp parallel for schedule(static) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     P.rho[i] = P.m[i] / P.w[i];
     P.p[i] = eos_.pressure(P.rho[i]);
@@ -92,7 +94,7 @@ void Solver::build_neighbours() {
   pair_start_.resize(n + 1);
   wall_start_.resize(n + 1);
 
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t np = 0, nw = 0;
     const Vec3 xi = P.x[i];
@@ -117,7 +119,7 @@ void Solver::build_neighbours() {
   wall_w_.resize(wall_start_[n]);
   wall_pstar_.resize(wall_start_[n]);
 
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t k = pair_start_[i];
     const Vec3 xi = P.x[i];
@@ -157,7 +159,7 @@ void Solver::compute_wall_factors() {
   Particles& P = particles_;
   const std::size_t n = P.size();
   constexpr int kMaxClusters = 4;
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k0 = wall_start_[i], k1 = wall_start_[i + 1];
     if (k0 == k1) continue;
@@ -217,7 +219,7 @@ void Solver::compute_gradients() {
   p_spread_.resize(n);
   u_spread_.resize(n);
   const int dim = config_.dimension;
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     Mat3 M = Mat3::Zero();
     Vec3 gp = Vec3::Zero();
@@ -274,7 +276,7 @@ void Solver::compute_fluxes() {
   const Vec3 g = config_.gravity;
   const SurfaceElements& E = elements_;
 
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     double dm = 0.0, dw = 0.0;
     Vec3 dmom = Vec3::Zero();
@@ -398,7 +400,7 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
       rhs(t_stage, static_cast<int>(s), dt, motion);
     }
     const double a0 = c.a0, a1 = c.a1;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_)
     for (std::size_t i = 0; i < n; ++i) {
       P.x[i] = a0 * P.x0[i] + a1 * (P.x[i] + dt * P.dx_dt[i]);
       P.w[i] = a0 * P.w0[i] + a1 * (P.w[i] + dt * P.dw_dt[i]);
@@ -486,6 +488,16 @@ FluidTotals Solver::totals() const {
 }
 
 double Solver::probe_pressure(const Vec3& position) const {
+  // A probe on a wall reads the element pressure (eq. 4) of the nearest element, as a
+  // pressure sensor does; elsewhere the Shepard-normalised kernel sum of the fluid.
+  const SurfaceElements& E = elements_;
+  double best = 1e300;
+  std::size_t nearest = 0;
+  for (std::size_t b = 0; b < E.size(); ++b) {
+    const double d = (E.x[b] - position).norm();
+    if (d < best) { best = d; nearest = b; }
+  }
+  if (best <= 0.6 * config_.dx) return E.pressure[nearest];
   const Particles& P = particles_;
   const double s2 = kernel_.support() * kernel_.support();
   double num = 0.0, den = 0.0;

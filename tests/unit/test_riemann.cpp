@@ -326,9 +326,14 @@ TEST(LinearisedPairRiemann, StarDensityFollowsEOS) {
   const PrimitiveState L = make_state(eos, 1010.0, Vec3(1.0, 0.0, 0.0));
   const PrimitiveState R = make_state(eos, 1000.0, Vec3(-0.5, 0.0, 0.0));
   const StarState s = sph_ale::solve_pair_riemann(L, R, Vec3::UnitX(), 0.0, eos);
-  // rho* is the Tait EOS linearised about the upwind side: its error against the exact
-  // inversion is about (gamma - 1)/2 (drho/rho)^2 relative, < 2e-4 for the ~1 % jumps here.
-  EXPECT_NEAR(s.rho, eos.density(s.p), 2e-4 * s.rho);
+  // rho* is the Tait EOS linearised about the upwind side K: its error against the exact
+  // inversion is (gamma - 1)/2 (drho/rho)^2 relative to leading order (drho = rho* - rho_K);
+  // the bound allows 50 % above that.
+  {
+    const double jump = std::max(std::abs(eos.density(s.p) - L.rho) / L.rho,
+                                 std::abs(eos.density(s.p) - R.rho) / R.rho);
+    EXPECT_NEAR(s.rho, eos.density(s.p), 1.5 * 0.5 * (eos.gamma - 1.0) * jump * jump * s.rho);
+  }
 }
 
 TEST(LinearisedPairRiemann, TangentialVelocityIsUpwind) {
@@ -439,9 +444,12 @@ TEST(WallRiemann, SlipVelocityAndPairEquivalence) {
   const Vec3 ut_star = s.u - s.u.dot(w.n) * w.n;
   EXPECT_NEAR(s.u.dot(w.n), w.u_wall.dot(w.n), 1e-14);
   EXPECT_LT((ut_star - ut_fluid).norm(), 1e-14);
-  // rho* is the Tait EOS linearised about the upwind side: its error against the exact
-  // inversion is about (gamma - 1)/2 (drho/rho)^2 relative, < 2e-4 for the ~1 % jumps here.
-  EXPECT_NEAR(s.rho, eos.density(s.p), 2e-4 * s.rho);
+  // rho* is the Tait EOS linearised about the fluid state: error (gamma - 1)/2 (drho/rho)^2
+  // relative to leading order; the bound allows 50 % above that.
+  {
+    const double jump = std::abs(eos.density(s.p) - w.fluid.rho) / w.fluid.rho;
+    EXPECT_NEAR(s.rho, eos.density(s.p), 1.5 * 0.5 * (eos.gamma - 1.0) * jump * jump * s.rho);
+  }
   // The linearised pair solver on the mirrored pair gives the same star state (equal
   // impedances make its formula collapse to the wall one): round-off only.
   const Vec3 m = -w.n;

@@ -115,6 +115,7 @@ class Solver {
   std::vector<double> p_spread_, u_spread_;
   std::vector<double> wall_pstar_;  // P* of each particle-element pair
 
+  bool parallel_ = true;
   double time_ = 0.0;
   std::size_t steps_ = 0;
   double max_signal_ = 0.0, max_accel_ = 0.0;

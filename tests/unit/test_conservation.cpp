@@ -1,0 +1,107 @@
+// Conservation of the SPH-ALE scheme (DESIGN.md §2): pair fluxes are antisymmetric, so in
+// free space total mass and momentum are conserved to round-off; in a closed box the
+// fluid momentum changes exactly by minus the impulse the surface elements receive
+// (paper eq. 4-5 use the same partial-Riemann values as the fluid fluxes).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "sph_ale/rk3.hpp"
+#include "sph_ale/solver.hpp"
+
+using namespace sph_ale;
+
+namespace {
+
+SimConfig base_config(int dim, int order) {
+  SimConfig c;
+  c.dimension = dim;
+  c.dx = 0.05;
+  c.c0 = 20.0;
+  c.gravity = Vec3::Zero();
+  c.order = order;
+  c.domain_min = Vec3::Constant(-1.0);
+  c.domain_max = Vec3::Constant(2.0);
+  if (dim == 2) { c.domain_min.z() = 0; c.domain_max.z() = 0; }
+  FluidBlockSpec b;
+  b.min = Vec3::Zero();
+  b.max = dim == 2 ? Vec3(0.5, 0.4, 0.0) : Vec3(0.3, 0.3, 0.3);
+  b.velocity = dim == 2 ? Vec3(0.7, -0.3, 0.0) : Vec3(0.5, -0.2, 0.3);
+  b.hydrostatic = false;
+  c.blocks.push_back(b);
+  return c;
+}
+
+// Perturb densities and velocities so every pair carries a flux.
+void perturb(Solver& s, int dim) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  Particles& P = s.particles();
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    P.m[i] *= 1.0 + 0.005 * d(rng);
+    Vec3 du(d(rng), d(rng), dim == 3 ? d(rng) : 0.0);
+    P.mom[i] += P.m[i] * 0.3 * du;
+  }
+}
+
+// Records the RK3-weighted impulse on the walls: U3 = U0 + dt (L0 + L1 + 4 L2) / 6.
+class ImpulseRecorder : public BoundaryMotion {
+ public:
+  Vec3 impulse = Vec3::Zero();
+  void set_stage(double, int, SurfaceElements&) override {}
+  void stage_loads(double, int stage, double dt, const SurfaceElements& el) override {
+    static constexpr double weight[3] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
+    if (dt <= 0.0) { pending_ = el.owner_forces()[0]; return; }  // stage 0 (dt not known yet)
+    if (stage == 1) impulse += dt * weight[0] * pending_;
+    impulse += dt * weight[stage] * el.owner_forces()[0];
+  }
+ private:
+  Vec3 pending_ = Vec3::Zero();
+};
+
+}  // namespace
+
+class FreeSpaceConservation : public ::testing::TestWithParam<std::tuple<int, int>> {};
+
+TEST_P(FreeSpaceConservation, MassAndMomentumToRoundOff) {
+  const auto [dim, order] = GetParam();
+  Solver s(base_config(dim, order));
+  perturb(s, dim);
+  const FluidTotals t0 = s.totals();
+  for (int k = 0; k < 30; ++k) s.step();
+  const FluidTotals t1 = s.totals();
+  // Round-off: each step sums O(N * neighbours) terms of size |p| ~ 1e4; relative 1e-12
+  // is the bound and leaves three orders of margin over the measured ~1e-15.
+  EXPECT_LT(std::abs(t1.mass - t0.mass) / t0.mass, 1e-12);
+  const double scale = t0.mass * 1.0;  // momentum scale: mass times 1 m/s
+  EXPECT_LT((t1.momentum - t0.momentum).norm() / scale, 1e-12);
+  EXPECT_GT(t1.kinetic_energy, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Orders, FreeSpaceConservation,
+                         ::testing::Values(std::make_tuple(2, 1), std::make_tuple(2, 2),
+                                           std::make_tuple(3, 2)));
+
+TEST(ClosedBoxConservation, FluidMomentumChangeEqualsWallImpulse) {
+  for (int dim : {2, 3}) {
+    SimConfig c = base_config(dim, 2);
+    WallSpec w;
+    w.name = "box";
+    w.min = Vec3::Zero();
+    w.max = dim == 2 ? Vec3(0.6, 0.6, 0.0) : Vec3(0.4, 0.4, 0.4);
+    c.walls.push_back(w);
+    Solver s(c);
+    perturb(s, dim);
+    ImpulseRecorder rec;
+    const FluidTotals t0 = s.totals();
+    for (int k = 0; k < 40; ++k) s.step(0.0, 1e300, &rec);
+    const FluidTotals t1 = s.totals();
+    EXPECT_LT(std::abs(t1.mass - t0.mass) / t0.mass, 1e-12) << "dim " << dim;
+    const Vec3 change = t1.momentum - t0.momentum;
+    // the fluid hits the walls: the change is far from round-off...
+    EXPECT_GT(change.norm(), 1e-3 * t0.mass);
+    // ...and is balanced exactly by the impulse on the walls (action = reaction)
+    EXPECT_LT((change + rec.impulse).norm() / t0.mass, 1e-12) << "dim " << dim;
+  }
+}
