@@ -342,10 +342,17 @@ void Solver::compute_element_loads() {
   SurfaceElements& E = elements_;
   const Particles& P = particles_;
   std::fill(E.pressure.begin(), E.pressure.end(), 0.0);
+  std::fill(E.pressure_shepard.begin(), E.pressure_shepard.end(), 0.0);  // holds the weights first
   for (std::size_t i = 0; i < P.size(); ++i)
-    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k)
+    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
       E.pressure[wall_b_[k]] += 2.0 * P.w[i] * wall_pstar_[k] * wall_w_[k];
-  for (std::size_t b = 0; b < E.size(); ++b) E.force[b] = -E.area[b] * E.pressure[b] * E.n[b];
+      E.pressure_shepard[wall_b_[k]] += 2.0 * P.w[i] * wall_w_[k];
+    }
+  for (std::size_t b = 0; b < E.size(); ++b) {
+    E.force[b] = -E.area[b] * E.pressure[b] * E.n[b];
+    const double norm = E.pressure_shepard[b];
+    E.pressure_shepard[b] = norm > 0.0 ? E.pressure[b] / norm : 0.0;
+  }
 }
 
 void Solver::rhs(double t, int stage, double dt, BoundaryMotion* motion) {
@@ -488,7 +495,7 @@ FluidTotals Solver::totals() const {
 }
 
 double Solver::probe_pressure(const Vec3& position) const {
-  // A probe on a wall reads the element pressure (eq. 4) of the nearest element, as a
+  // A probe on a wall reads the (Shepard-normalised) pressure of the nearest element, as a
   // pressure sensor does; elsewhere the Shepard-normalised kernel sum of the fluid.
   const SurfaceElements& E = elements_;
   double best = 1e300;
@@ -497,7 +504,7 @@ double Solver::probe_pressure(const Vec3& position) const {
     const double d = (E.x[b] - position).norm();
     if (d < best) { best = d; nearest = b; }
   }
-  if (best <= 0.6 * config_.dx) return E.pressure[nearest];
+  if (best <= 0.6 * config_.dx) return E.pressure_shepard[nearest];
   const Particles& P = particles_;
   const double s2 = kernel_.support() * kernel_.support();
   double num = 0.0, den = 0.0;

@@ -90,6 +90,7 @@ void write_elements_vtp(const std::string& path, const SurfaceElements& E) {
   auto velocity = vector_array("velocity", n);
   auto force = vector_array("force", n);
   auto pressure = scalar_array("pressure", n);
+  auto pressure_shepard = scalar_array("pressure_shepard", n);
   auto area = scalar_array("area", n);
   vtkNew<vtkIntArray> owner;
   owner->SetName("owner");
@@ -102,6 +103,7 @@ void write_elements_vtp(const std::string& path, const SurfaceElements& E) {
     velocity->SetTuple(id, E.u[b].data());
     force->SetTuple(id, E.force[b].data());
     pressure->SetValue(id, E.pressure[b]);
+    pressure_shepard->SetValue(id, E.pressure_shepard[b]);
     area->SetValue(id, E.area[b]);
     owner->SetValue(id, E.owner[b]);
   }
@@ -110,6 +112,7 @@ void write_elements_vtp(const std::string& path, const SurfaceElements& E) {
   poly->SetVerts(verts);
   for (vtkDataArray* a : {static_cast<vtkDataArray*>(normal), static_cast<vtkDataArray*>(velocity),
                           static_cast<vtkDataArray*>(force), static_cast<vtkDataArray*>(pressure),
+                          static_cast<vtkDataArray*>(pressure_shepard),
                           static_cast<vtkDataArray*>(area), static_cast<vtkDataArray*>(owner)})
     poly->GetPointData()->AddArray(a);
   vtkNew<vtkXMLPolyDataWriter> writer;

@@ -1,6 +1,6 @@
 // Boundary surface elements (Marongiu et al. 2010): centre x_b, unit normal n_b pointing
 // into the fluid, area s_b (length in 2D), velocity u_b and the owner (a wall or a body).
-// Each stage the solver fills the element pressure (paper eq. 4)
+// Each stage the solver fills the element pressure (paper eq. 4, pressure below)
 //   P_b = sum_j 2 w_j P*_bj W_bj
 // and its load on the owner (eq. 5) F_b = - s_b P_b n_b. The same partial-Riemann values
 // enter the fluid momentum, so fluid and walls exchange momentum exactly.
@@ -21,6 +21,10 @@ struct SurfaceElements {
   std::vector<int> owner;      // index into owner_names
   std::vector<double> pressure;  // P_b, Pa (output)
   std::vector<Vec3> force;       // -s_b P_b n_b, N (N/m in 2D)
+  // Shepard-normalised element pressure sum_j 2 w_j P* W / sum_j 2 w_j W: the local
+  // pressure a sensor reads (P_b of eq. 4 carries the kernel-sum error, ~2 % here, but
+  // keeps the exchanged momentum exact, so forces use P_b).
+  std::vector<double> pressure_shepard;
 
   std::vector<std::string> owner_names;
 
@@ -34,6 +38,7 @@ struct SurfaceElements {
   void add(const Vec3& centre, const Vec3& normal, double a, const Vec3& velocity, int who) {
     x.push_back(centre); n.push_back(normal.normalized()); area.push_back(a);
     u.push_back(velocity); owner.push_back(who); pressure.push_back(0.0);
+    pressure_shepard.push_back(0.0);
     force.push_back(Vec3::Zero());
   }
 

@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""Plot the wall pressure at sensors P1 and P2 against Buchner (2002).
+
+usage: plot.py OUT_DIR   (the output of `sph-ale run examples/dambreak_pressure_2d/buchner.toml`)
+Writes OUT_DIR/pressure.png and prints the first impact's timing and peak at P1 as JSON.
+Non-dimensional axes: t sqrt(g/H), p/(rho g H), with H = 0.6 m.
+"""
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
+from sph_post.outputs import read_probes_csv  # noqa: E402
+from sph_post.reference import load_csv  # noqa: E402
+
+H, G, RHO = 0.6, 9.81, 1000.0
+
+
+def impact(t_nd, p_nd):
+    """First impact: time the pressure first exceeds 0.1 rho g H, and the peak within 1 time unit."""
+    above = np.nonzero(p_nd > 0.1)[0]
+    if len(above) == 0:
+        return None, None, None
+    t0 = t_nd[above[0]]
+    window = (t_nd >= t0) & (t_nd <= t0 + 1.0)
+    k = np.argmax(np.where(window, p_nd, -np.inf))
+    return float(t0), float(t_nd[k]), float(p_nd[k])
+
+
+def main(out_dir):
+    out = Path(out_dir)
+    sim = read_probes_csv(out)
+    ref = load_csv("dambreak_pressure_buchner2002_P1_P2.csv")
+    t_nd = np.asarray(sim["t"]) * np.sqrt(G / H)
+    fig, axes = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    result = {}
+    for ax, name in zip(axes, ("P1", "P2")):
+        p_nd = np.asarray(sim[name]) / (RHO * G * H)
+        sel = np.asarray(ref["sensor"]) == name
+        rt, rp = np.asarray(ref["t_nd"])[sel].astype(float), np.asarray(ref["p_nd"])[sel].astype(float)
+        ax.plot(rt, rp, "ko", ms=3, label="Buchner (2002), experiment")
+        ax.plot(t_nd, p_nd, "b-", lw=1, label="SPH-ALE")
+        ax.set_ylabel(f"{name}: p / (rho g H)")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right")
+        s_on, s_tpk, s_pk = impact(t_nd, p_nd)
+        r_on, r_tpk, r_pk = impact(rt, rp)
+        result[name] = {"sim_onset": s_on, "sim_peak_time": s_tpk, "sim_peak": s_pk,
+                        "exp_onset": r_on, "exp_peak_time": r_tpk, "exp_peak": r_pk}
+    axes[-1].set_xlabel("t sqrt(g/H)")
+    axes[0].set_title("Dam break wall pressure, H = 0.6 m, W = 1.2 m, tank 3.22 m")
+    fig.tight_layout()
+    fig.savefig(out / "pressure.png", dpi=120)
+    print(json.dumps(result, indent=1))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "out/buchner")
