@@ -23,7 +23,8 @@ error-wall time curve).  Writes OUT/benchmark.json and OUT/dambreak_speed.png.
 Speed figures are only meaningful on an otherwise idle machine: the script records the
 load average before each run and warns when something else was running.
 
-    .venv/bin/python benchmarks/dambreak_speed.py                     # 0.04 0.02 0.01
+    .venv/bin/python benchmarks/dambreak_speed.py                     # 0.05 0.04 0.025 0.02
+    .venv/bin/python benchmarks/dambreak_speed.py --resolutions 0.04 0.02 0.01   # ~30+ min
     .venv/bin/python benchmarks/dambreak_speed.py --resolutions 0.04 0.02 --skip-liggghts
     .venv/bin/python benchmarks/dambreak_speed.py --reuse             # re-analyse only
 """
@@ -470,8 +471,11 @@ def make_chart(runs: list[dict], res: dict, path: Path) -> bool:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--resolutions", type=float, nargs="+", default=[0.04, 0.02, 0.01],
-                   help="particle spacings dx [m] (default 0.04 0.02 0.01)")
+    # dx = 1/n keeps the column (1 x 2) and the tank (5 x 3) whole multiples of dx.  The
+    # default keeps the whole benchmark near 10 min on the 2-core machine; 0.01 adds about
+    # 3 min of LIGGGHTS and ~15+ min of sph-ale per thread count (measured; README.md).
+    p.add_argument("--resolutions", type=float, nargs="+", default=[0.05, 0.04, 0.025, 0.02],
+                   help="particle spacings dx [m] (default 0.05 0.04 0.025 0.02)")
     p.add_argument("--t-end", type=float, default=0.6, help="end time [s] (default 0.6)")
     p.add_argument("--interval", type=float, default=0.01, help="front output interval [s]")
     p.add_argument("--out", type=Path, default=REPO / "out" / "bench_dambreak")
