@@ -169,13 +169,18 @@ void Solver::compute_wall_factors() {
     Vec3 axis[kMaxClusters];
     Vec3 beta[kMaxClusters];
     int nc = 0;
-    auto cluster_of = [&](const Vec3& nb) {
+    auto nearest_cluster = [&](const Vec3& nb, double& best_dot) {
       int best = 0;
-      double best_dot = -2.0;
+      best_dot = -2.0;
       for (int c = 0; c < nc; ++c) {
         const double d = axis[c].dot(nb);
         if (d > best_dot) { best_dot = d; best = c; }
       }
+      return best;
+    };
+    auto cluster_of = [&](const Vec3& nb) {
+      double best_dot;
+      const int best = nearest_cluster(nb, best_dot);
       if ((best_dot < 0.9 || nc == 0) && nc < kMaxClusters) {
         axis[nc] = nb;
         beta[nc].setZero();
@@ -202,12 +207,8 @@ void Solver::compute_wall_factors() {
     Eigen::Vector4d f = G.ldlt().solve(r);
     for (int c = 0; c < nc; ++c) f(c) = std::clamp(f(c), 0.5, 2.0);
     for (std::size_t k = k0; k < k1; ++k) {
-      int best = 0;
-      double best_dot = -2.0;
-      for (int c = 0; c < nc; ++c) {
-        const double d = axis[c].dot(elements_.n[wall_b_[k]]);
-        if (d > best_dot) { best_dot = d; best = c; }
-      }
+      double best_dot;
+      const int best = nearest_cluster(elements_.n[wall_b_[k]], best_dot);
       wall_w_[k] *= f(best);
     }
   }
