@@ -71,6 +71,21 @@ def loadavg() -> float | None:
         return None
 
 
+def others_running(samples: int = 10, interval: float = 0.05) -> float | None:
+    """Mean number of other runnable tasks just before a run (from /proc/loadavg's
+    'running/total' field, minus this process), unlike the 1-min load average not
+    polluted by this benchmark's own previous run."""
+    vals = []
+    try:
+        for _ in range(samples):
+            running = int(Path("/proc/loadavg").read_text().split()[3].split("/")[0])
+            vals.append(max(0, running - 1))
+            time.sleep(interval)
+    except (OSError, ValueError, IndexError):
+        return None
+    return sum(vals) / len(vals)
+
+
 def cpu_model() -> str:
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -87,7 +102,13 @@ def fmt_dx(dx: float) -> str:
 
 def front_curve_errors(t, x) -> dict:
     T, Z = nondimensional_front(t, x, a=A, g=G)
-    return front_errors(T, Z, reference="martin_moyce")
+    try:
+        return front_errors(T, Z, reference="martin_moyce")
+    except ValueError as e:  # e.g. a run too short to reach the first reference point
+        nan = float("nan")
+        return {"raw_max_rel": nan, "raw_mean_abs": nan, "shift": nan,
+                "shifted_mean_abs": nan, "shifted_max_rel": nan, "n_points": 0,
+                "note": str(e)}
 
 
 def curve_difference(t1, x1, t2, x2, t_end: float) -> dict:
@@ -169,20 +190,22 @@ def run_liggghts(dx: float, t_end: float, out: Path, args, extra_vars: dict) -> 
         old = d / "run.json"
         if old.exists():
             rec.update({k: v for k, v in json.loads(old.read_text()).items()
-                        if k in ("process_wall_s", "load_before")})
+                        if k in ("process_wall_s", "load_before",
+                                 "others_running_before")})
     else:
         if d.exists():
             shutil.rmtree(d)
         d.mkdir(parents=True)
         shutil.copy(LIGGGHTS_TEMPLATE, d / "in.dambreak_2d")
         rec["load_before"] = loadavg()
+        rec["others_running_before"] = others_running()
         log(f"  LIGGGHTS dx={fmt_dx(dx)}: {' '.join(cmd)}")
         t0 = time.perf_counter()
         cp = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=d)
         rec["process_wall_s"] = time.perf_counter() - t0
         rec["returncode"] = cp.returncode
-        (d / "run.json").write_text(json.dumps({"process_wall_s": rec["process_wall_s"],
-                                                "load_before": rec["load_before"]}))
+        (d / "run.json").write_text(json.dumps(
+            {k: rec[k] for k in ("process_wall_s", "load_before", "others_running_before")}))
         if cp.returncode != 0:
             tail = (cp.stdout + cp.stderr).strip().splitlines()[-5:]
             if logf.exists():
@@ -246,14 +269,15 @@ def run_ours(dx: float, t_end: float, threads: int, out: Path, args) -> dict:
         if d.exists():
             shutil.rmtree(d)
         rec["load_before"] = loadavg()
+        rec["others_running_before"] = others_running()
         log(f"  ours dx={fmt_dx(dx)} threads={threads}: {rec['command']}")
         t0 = time.perf_counter()
         cp = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=REPO)
         rec["process_wall_s"] = time.perf_counter() - t0
         rec["returncode"] = cp.returncode
         d.mkdir(parents=True, exist_ok=True)
-        (d / "run.json").write_text(json.dumps({"process_wall_s": rec["process_wall_s"],
-                                                "load_before": rec["load_before"]}))
+        (d / "run.json").write_text(json.dumps(
+            {k: rec[k] for k in ("process_wall_s", "load_before", "others_running_before")}))
         if cp.returncode != 0 or not summ.exists():
             tail = (cp.stdout + cp.stderr).strip().splitlines()[-6:]
             rec["error"] = "exit %d: %s" % (cp.returncode, " | ".join(tail))
@@ -442,12 +466,11 @@ def make_chart(runs: list[dict], res: dict, path: Path) -> bool:
     Tr, Zr = reference_front("martin_moyce")
     ax[2].plot(Tr, Zr, "ko", ms=4, label="Martin & Moyce 1952")
     for a_ in ax[:2]:
-        a_.axhline(TARGET, color="k", lw=0.8, ls=":")
-        a_.text(a_.get_xlim()[0], TARGET, " 0.02" if a_ is ax[0] else " 2 %", va="bottom",
-                fontsize=8)
-    for a_ in ax[:2]:
         a_.set_xscale("log")
         a_.set_yscale("log")
+        a_.axhline(TARGET, color="k", lw=0.8, ls=":")
+        a_.annotate("target 0.02" if a_ is ax[0] else "target 2 %", (0.01, TARGET),
+                    xycoords=("axes fraction", "data"), va="bottom", fontsize=8)
         a_.set_xlabel("wall time [s] (loop)")
         a_.grid(True, which="both", alpha=0.3)
         a_.legend(fontsize=6.5)
@@ -522,11 +545,14 @@ def main(argv=None) -> int:
 
     res = analyse(runs, args.t_end)
     print_table(runs, res)
-    loads = [r.get("load_before") for r in runs if r.get("load_before") is not None]
-    busy = [l for l in loads if l > 1.0]
+    busy = [(r["label"], r["dx"], r["others_running_before"]) for r in runs
+            if (r.get("others_running_before") or 0) >= 0.5]
     if busy:
-        log(f"\nWARNING: load average before some runs was up to {max(busy):.2f} on "
-            f"{os.cpu_count()} CPUs: other processes were running; timings are not clean.")
+        log(f"\nWARNING: other processes were runnable just before {len(busy)} of the runs "
+            f"(up to {max(b[2] for b in busy):.1f} on {os.cpu_count()} CPUs): those timings "
+            "are not clean: " + ", ".join(f"{b[0]} dx {b[1]:g}" for b in busy))
+    else:
+        log("\nno other runnable process seen just before any run (/proc/loadavg)")
     chart = out / "dambreak_speed.png"
     have_chart = make_chart(runs, res, chart)
     meta = {
