@@ -131,6 +131,10 @@ const std::vector<KeySpec>& keys() {
        .description = "|rho/rho0 - 1| above this is reported as a blow-up", .min = 0.0,
        .min_exclusive = true,
        .set = [](Target& t, const Value& v) { t.cfg.max_density_ratio = v.number; }},
+      {.path = "numerics.wall_renormalisation", .type = T::Boolean, .default_text = "true",
+       .description = "near walls, renormalise the pressure force so linear pressure fields "
+                      "balance exactly (not exactly momentum-conservative near walls)",
+       .set = [](Target& t, const Value& v) { t.cfg.wall_renormalisation = v.boolean; }},
       {.path = "numerics.threads", .type = T::Integer, .default_text = "0",
        .description = "OpenMP threads; 0 = the OpenMP default", .min = 0,
        .set = [](Target& t, const Value& v) { t.cfg.threads = static_cast<int>(v.integer); }},

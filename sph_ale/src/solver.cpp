@@ -115,9 +115,15 @@ void Solver::build_neighbours() {
   }
   pair_j_.resize(pair_start_[n]);
   pair_grad_.resize(pair_start_[n]);
+  pair_dw_.resize(pair_start_[n]);
+  pair_reverse_.resize(pair_start_[n]);
+  pair_flux_m_.resize(pair_start_[n]);
+  pair_flux_mom_.resize(pair_start_[n]);
   wall_b_.resize(wall_start_[n]);
   wall_w_.resize(wall_start_[n]);
   wall_pstar_.resize(wall_start_[n]);
+  wall_renorm_.resize(n);
+  wall_omega_.resize(n);
 
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
@@ -128,8 +134,10 @@ void Solver::build_neighbours() {
       const double r2 = d.squaredNorm();
       if (j == i || r2 >= s2) return;
       const double r = std::sqrt(r2);
+      const double dw = -kernel_.derivative(r);
       pair_j_[k] = j;
-      pair_grad_[k] = (-kernel_.derivative(r) / r) * d;  // |W'| e_ij
+      pair_dw_[k] = dw;
+      pair_grad_[k] = (dw / r) * d;  // |W'| e_ij
       ++k;
     });
     std::size_t kb = wall_start_[i];
@@ -141,6 +149,16 @@ void Solver::build_neighbours() {
       ++kb;
     });
   }
+  // reverse index: for j < i, the slot of i in j's list, where the pair flux is stored
+#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+      const std::size_t j = pair_j_[k];
+      if (j > i) continue;
+      std::size_t m = pair_start_[j];
+      while (pair_j_[m] != i) ++m;  // symmetric lists: i is in j's list
+      pair_reverse_[k] = m;
+    }
   compute_wall_factors();
 }
 
@@ -162,6 +180,8 @@ void Solver::compute_wall_factors() {
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k0 = wall_start_[i], k1 = wall_start_[i + 1];
+    wall_renorm_[i].setIdentity();
+    wall_omega_[i] = 0.0;
     if (k0 == k1) continue;
     Vec3 gamma = Vec3::Zero();
     for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k)
@@ -205,13 +225,56 @@ void Solver::compute_wall_factors() {
     }
     // unused clusters keep G = I, r = 1, hence f = 1; fixed size: no allocation
     Eigen::Vector4d f = G.ldlt().solve(r);
-    for (int c = 0; c < nc; ++c) f(c) = std::clamp(f(c), 0.5, 2.0);
+    for (int c = 0; c < nc; ++c) f(c) = std::clamp(f(c), 0.1, 10.0);
     for (std::size_t k = k0; k < k1; ++k) {
       double best_dot;
       const int best = nearest_cluster(elements_.n[wall_b_[k]], best_dot);
       wall_w_[k] *= f(best);
     }
+    // Where the walls explain the kernel truncation (gamma - beta~ balanced) the particle
+    // is a wall particle; a free surface in the support leaves gamma - beta~ unbalanced,
+    // and renormalising there would amplify the free-surface force. Blend from full
+    // correction (|r| h <= 0.05) to none (>= 0.1).
+    Vec3 beta_fit = Vec3::Zero();
+    for (int c = 0; c < nc; ++c) beta_fit += f(c) * beta[c];
+    const double residual = (gamma - beta_fit).norm() * kernel_.h();
+    const double omega = std::clamp((0.1 - residual) / 0.05, 0.0, 1.0);
+    wall_omega_[i] = omega;
+    if (config_.wall_renormalisation) {
+      if (omega > 0.0)
+        wall_renorm_[i] = omega * wall_renormalisation_matrix(i) + (1.0 - omega) * Mat3::Identity();
+    }
   }
+}
+
+// Response of the pressure force to a linear pressure p = p_i + G.(x - x_i), with the
+// midpoint and wall reconstructions exact for it:
+//   F_i = -w_i T_i G,  T_i = sum_j w_j grad_i W_ij r_ij^T - 2 sum_b s_b W~_ib n_b (x_b - x_i)^T
+// (the constant part cancels by the consistency factors above). Away from walls T = I; a
+// kernel truncated by a wall gives T_tt ~ 0.75 along the wall in the first row, which left
+// alone makes the fluid beside a side wall sink. The fluxes are multiplied by T_i^-1
+// (renormalisation in the spirit of Randles & Libersky 1996 and of the kernel-fraction
+// normalisation of Ferrand et al. 2013), so that hydrostatic states balance exactly.
+// Where T_i is ill-conditioned (isolated or splashing particles) no correction is made.
+Mat3 Solver::wall_renormalisation_matrix(std::size_t i) const {
+  const Particles& P = particles_;
+  Mat3 T = Mat3::Zero();
+  for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+    const std::size_t j = pair_j_[k];
+    T += P.w[j] * pair_grad_[k] * (P.x[j] - P.x[i]).transpose();
+  }
+  for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
+    const std::size_t b = wall_b_[k];
+    T -= 2.0 * elements_.area[b] * wall_w_[k] * elements_.n[b] * (elements_.x[b] - P.x[i]).transpose();
+  }
+  if (config_.dimension == 2) {
+    T.row(2).setZero();
+    T.col(2).setZero();
+    T(2, 2) = 1.0;
+  }
+  const double det = T.determinant();
+  if (!(det > 0.05) || !(det < 20.0)) return Mat3::Identity();
+  return T.inverse();
 }
 
 void Solver::compute_gradients() {
@@ -239,10 +302,11 @@ void Solver::compute_gradients() {
     }
     // Renormalised gradient (Randles & Libersky 1996): exact for linear fields where the
     // correction matrix is well conditioned; first order (zero slope) where it is not
-    // (free surface, isolated particles).
+    // (free surface, isolated particles). Beside walls (edges and corners in 3D keep
+    // det M ~ 0.05-0.15) the truncation is geometric, not noise, so a lower bound holds.
     if (dim == 2) M(2, 2) = 1.0;
     const double det = M.determinant();
-    if (det > 0.2) {
+    if (det > (wall_omega_[i] > 0.0 ? 0.01 : 0.1)) {
       const Mat3 Minv = M.inverse();
       // grad f = Minv^T-free form: sum w_j df (x)gw = M^T grad f for linear f
       P.grad_p[i] = Minv.transpose() * gp;
@@ -269,43 +333,40 @@ PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
   return PrimitiveState{P.rho[i] + dp / (P.c[i] * P.c[i]), P.p[i] + dp, P.c[i], P.u[i] + du};
 }
 
-void Solver::compute_fluxes() {
-  Particles& P = particles_;
+// Pair fluxes, once per unordered pair (i < j, left state i, axis e_ij from i to j). The
+// stored value F_k = 2 w_i w_j |W'| (mass flux, momentum flux) leaves i and enters j, so
+// mass and momentum are conserved exactly whatever the summation order.
+template <bool Muscl, Limiter Lim>
+void Solver::compute_pair_fluxes() {
+  const Particles& P = particles_;
   const std::size_t n = P.size();
-  const bool muscl = config_.order >= 2;
-  const Limiter lim = config_.limiter;
-  const Vec3 g = config_.gravity;
-  const SurfaceElements& E = elements_;
-
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
-  for (std::size_t i = 0; i < n; ++i) {
-    double dm = 0.0, dw = 0.0;
-    Vec3 dmom = Vec3::Zero();
-    const double wi = P.w[i];
-    for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
-      const std::size_t j = pair_j_[k];
-      const Vec3& gw = pair_grad_[k];  // |W'| e_ij
-      dw += P.w[j] * (P.u0[j] - P.u0[i]).dot(gw);
-      // canonical order: a = min(i, j) is the left state, e from a to b
-      const bool i_left = i < j;
-      const std::size_t a = i_left ? i : j, b = i_left ? j : i;
-      const Vec3 rab = P.x[b] - P.x[a];
-      const Vec3 e = rab.normalized();
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t k = pair_start_[a]; k < pair_start_[a + 1]; ++k) {
+      const std::size_t b = pair_j_[k];
+      if (b < a) continue;
+      const double dw = pair_dw_[k];
+      if (!(dw > 0.0)) {  // at r = 2h the kernel gradient, and so the flux, vanishes
+        pair_flux_m_[k] = 0.0;
+        pair_flux_mom_[k].setZero();
+        continue;
+      }
+      const Vec3 e = pair_grad_[k] / dw;
       PrimitiveState L, R;
-      if (muscl) {
-        const double pL = P.p[a] + limited_increment(0.5 * P.grad_p[a].dot(rab), 0.5 * (P.p[b] - P.p[a]), lim);
-        const double pR = P.p[b] + limited_increment(-0.5 * P.grad_p[b].dot(rab), 0.5 * (P.p[a] - P.p[b]), lim);
+      if constexpr (Muscl) {
+        const Vec3 rab = P.x[b] - P.x[a];
+        const double pL = P.p[a] + limited_increment(0.5 * P.grad_p[a].dot(rab), 0.5 * (P.p[b] - P.p[a]), Lim);
+        const double pR = P.p[b] + limited_increment(-0.5 * P.grad_p[b].dot(rab), 0.5 * (P.p[a] - P.p[b]), Lim);
         const Vec3 ga = 0.5 * (P.grad_u[a] * rab), gb = -0.5 * (P.grad_u[b] * rab);
         const Vec3 half = 0.5 * (P.u[b] - P.u[a]);
         Vec3 uL, uR;
         for (int c = 0; c < 3; ++c) {
-          uL[c] = P.u[a][c] + limited_increment(ga[c], half[c], lim);
-          uR[c] = P.u[b][c] + limited_increment(gb[c], -half[c], lim);
+          uL[c] = P.u[a][c] + limited_increment(ga[c], half[c], Lim);
+          uR[c] = P.u[b][c] + limited_increment(gb[c], -half[c], Lim);
         }
         // density and sound speed linearised about each particle (acoustic solver)
-        const double ca2 = P.c[a] * P.c[a], cb2 = P.c[b] * P.c[b];
-        L = PrimitiveState{P.rho[a] + (pL - P.p[a]) / ca2, pL, P.c[a], uL};
-        R = PrimitiveState{P.rho[b] + (pR - P.p[b]) / cb2, pR, P.c[b], uR};
+        L = PrimitiveState{P.rho[a] + (pL - P.p[a]) / (P.c[a] * P.c[a]), pL, P.c[a], uL};
+        R = PrimitiveState{P.rho[b] + (pR - P.p[b]) / (P.c[b] * P.c[b]), pR, P.c[b], uR};
       } else {
         L = PrimitiveState{P.rho[a], P.p[a], P.c[a], P.u[a]};
         R = PrimitiveState{P.rho[b], P.p[b], P.c[b], P.u[b]};
@@ -313,25 +374,59 @@ void Solver::compute_fluxes() {
       const double s = 0.5 * (P.u0[a] + P.u0[b]).dot(e);
       const StarState st = solve_pair_riemann(L, R, e, s, eos_);
       const double rel = st.un - s;
-      const double fm = st.rho * rel;
-      const Vec3 fmom = st.rho * rel * st.u + st.p * e;
-      // flux from a to b along e; i == a loses it, i == b gains it
-      const double scale = 2.0 * P.w[j] * gw.norm() * (i_left ? -1.0 : 1.0);
-      dm += scale * fm;
-      dmom += scale * fmom;
+      const double scale = 2.0 * P.w[a] * P.w[b] * dw;
+      pair_flux_m_[k] = scale * st.rho * rel;
+      pair_flux_mom_[k] = scale * (st.rho * rel * st.u + st.p * e);
+    }
+  }
+}
+
+void Solver::compute_fluxes() {
+  const bool muscl = config_.order >= 2;
+  switch (muscl ? config_.limiter : Limiter::None) {
+    case Limiter::None:
+      if (muscl) compute_pair_fluxes<true, Limiter::None>();
+      else compute_pair_fluxes<false, Limiter::None>();
+      break;
+    case Limiter::Minmod: compute_pair_fluxes<true, Limiter::Minmod>(); break;
+    case Limiter::VanLeer: compute_pair_fluxes<true, Limiter::VanLeer>(); break;
+    case Limiter::VanAlbada: compute_pair_fluxes<true, Limiter::VanAlbada>(); break;
+  }
+
+  Particles& P = particles_;
+  const std::size_t n = P.size();
+  const Vec3 g = config_.gravity;
+  const SurfaceElements& E = elements_;
+#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
+  for (std::size_t i = 0; i < n; ++i) {
+    double dm = 0.0, dw = 0.0;
+    Vec3 dmom = Vec3::Zero();
+    const double wi = P.w[i];
+    for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+      const std::size_t j = pair_j_[k];
+      dw += P.w[j] * (P.u0[j] - P.u0[i]).dot(pair_grad_[k]);
+      if (i < j) {
+        dm -= pair_flux_m_[k];
+        dmom -= pair_flux_mom_[k];
+      } else {
+        const std::size_t r = pair_reverse_[k];
+        dm += pair_flux_m_[r];
+        dmom += pair_flux_mom_[r];
+      }
     }
     // boundary surface elements: partial Riemann problems
+    Vec3 dmom_wall = Vec3::Zero();
     for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
       const std::size_t bidx = wall_b_[k];
       const double W = wall_w_[k];
       const PrimitiveState L = wall_side_state(i, E.x[bidx]);
       const StarState st = solve_wall_riemann(L, E.n[bidx], E.u[bidx], eos_);
       wall_pstar_[k] = st.p;
-      dmom += 2.0 * E.area[bidx] * W * st.p * E.n[bidx];
+      dmom_wall += 2.0 * E.area[bidx] * W * st.p * E.n[bidx];
       dw -= E.area[bidx] * (E.u[bidx] - P.u0[i]).dot(E.n[bidx]) * W;
     }
-    P.dm_dt[i] = wi * dm;
-    P.dmom_dt[i] = wi * dmom + P.m[i] * g;
+    P.dm_dt[i] = dm;
+    P.dmom_dt[i] = wall_renorm_[i] * (dmom + wi * dmom_wall) + P.m[i] * g;
     P.dw_dt[i] = wi * dw;
     P.dx_dt[i] = P.u0[i];
   }
@@ -349,10 +444,23 @@ void Solver::compute_element_loads() {
       E.pressure[wall_b_[k]] += 2.0 * P.w[i] * wall_pstar_[k] * wall_w_[k];
       E.pressure_shepard[wall_b_[k]] += 2.0 * P.w[i] * wall_w_[k];
     }
+  // Loads. Without the wall renormalisation, eq. 4 keeps the exchanged momentum exact
+  // (tests/unit/test_conservation.cpp). With it, the fluid no longer receives exactly
+  // -s_b P_b n_b and the load that matches the fluid's state is the local pressure: on a
+  // wetted element the Shepard value P_b / N_b (kernel sum N_b = sum 2 w W~: ~1 on a flat
+  // wall, 0.75 at a 2D corner, where eq. 4 under-reads the pressure by 25 %); where only a
+  // few particles touch the element's support (N_b <= 0.3: contact lines, droplets) eq. 4
+  // itself, which tapers the load with the wetted fraction; linear in between.
+  const bool local_load = config_.wall_renormalisation;
   for (std::size_t b = 0; b < E.size(); ++b) {
-    E.force[b] = -E.area[b] * E.pressure[b] * E.n[b];
     const double norm = E.pressure_shepard[b];
     E.pressure_shepard[b] = norm > 0.0 ? E.pressure[b] / norm : 0.0;
+    double load_pressure = E.pressure[b];
+    if (local_load && norm > 0.0) {
+      const double wet = std::clamp((norm - 0.3) / 0.2, 0.0, 1.0);
+      load_pressure = E.pressure[b] / (wet * norm + (1.0 - wet));
+    }
+    E.force[b] = -E.area[b] * load_pressure * E.n[b];
   }
 }
 

@@ -34,7 +34,7 @@ def sph_ale_exe(repo_root) -> Path:
     return exe
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def run_scene(sph_ale_exe):
     """run_scene(scene_path, out_dir, sets=[...], check=True, timeout=None, extra_args=())
     -> (subprocess.CompletedProcess, summary dict or None)."""

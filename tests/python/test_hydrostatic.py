@@ -24,7 +24,7 @@ def _run(run_scene, repo_root, tmp_path, scene, t_end, check=True):
 
 def test_hydrostatic_2d_wall_forces(run_scene, repo_root, tmp_path):
     """Bottom force within 1 % of the fluid weight after 5 s; side forces cancel; mass exact.
-    Measured: -0.13 %."""
+    Measured: +0.2 %."""
     _, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_2d/hydrostatic.toml", 5.0)
     assert summary["status"] == "completed"
     m = summary["metrics"]
@@ -34,57 +34,67 @@ def test_hydrostatic_2d_wall_forces(run_scene, repo_root, tmp_path):
     assert f_bottom == pytest.approx(-mass * G, rel=0.01), f"bottom force {f_bottom} vs {-mass * G}"
     assert abs(m["walls"]["sides"]["force_N"][0]) < 1e-6 * mass * G
     assert abs(m["mass_relative_change"]) < 1e-12
+    # bottom pressure at the centre (a sensor on the wall): measured +0.5 %
+    p = m["probes"]["bottom_centre"]["pressure_final_Pa"]
+    assert p == pytest.approx(RHO0 * G * 1.0, rel=0.01), f"bottom pressure {p}"
+    # spurious speed: measured 1.8e-3 m/s
+    assert m["max_speed_m_s"] < 1e-3 * math.sqrt(G * 1.0)
+
+
+def _long_run(run_scene, repo_root, out):
+    sets = ["numerics.dx=0.05", "output.vtk=false", "numerics.t_end=60.0",
+            "output.interval=1.0", "output.progress=false"]
+    _, summary = run_scene(repo_root / "examples/hydrostatic_2d/hydrostatic.toml", out, sets=sets)
+    f = read_fluid_csv(out)
+    return summary, (np.asarray(f[k]) for k in ("t", "max_speed", "kinetic_energy"))
+
+
+@pytest.fixture(scope="module")
+def long_run(run_scene, repo_root, tmp_path_factory):
+    return _long_run(run_scene, repo_root, tmp_path_factory.mktemp("long_run"))
+
+
+def test_hydrostatic_2d_long_run_stays_at_rest(long_run):
+    """60 s: completes, no growth of kinetic energy (measured: max 3e-4 J for 1000 kg)."""
+    summary, (t, speed, ke) = long_run
+    assert summary["status"] == "completed"
+    assert ke[t > 40].max() <= 2.0 * ke[(t > 0) & (t <= 20)].max()
+    assert ke.max() < 1e-5 * 98.0 * 1000  # far below M g x 1 cm
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "measured +2.6 % (Shepard element pressure at the bottom centre, 10068 Pa vs rho g H = "
-    "9810 Pa, 2D, dx = 0.05, t = 5 s) while the integral bottom load is within 0.13 %: the "
-    "side-wall creep (see test_hydrostatic_spurious_speed_2d) loads the centre more"))
-def test_hydrostatic_2d_bottom_pressure(run_scene, repo_root, tmp_path):
-    _, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_2d/hydrostatic.toml", 5.0)
-    p = summary["metrics"]["probes"]["bottom_centre"]["pressure_final_Pa"]
-    assert p == pytest.approx(RHO0 * G * 1.0, rel=0.01)
+    "measured: after 5 s the spurious speed stays at 1.1-2.3e-3 m/s but bursts to 3.0-3.5e-3 "
+    "at 38-39 s and 59-60 s, above 1e-3 sqrt(g H) = 3.1e-3 m/s (2D, dx = 0.05)"))
+def test_hydrostatic_2d_long_run_spurious_speed(long_run):
+    _, (t, speed, _ke) = long_run
+    assert speed[t >= 5.0].max() < 1e-3 * math.sqrt(G * 1.0)
+
+
+def test_hydrostatic_renormalisation_off_is_the_old_scheme(run_scene, repo_root, tmp_path):
+    """Without the wall renormalisation the side-wall column sinks (the truncated kernel
+    gives ~75 % of the along-wall pressure gradient): spurious speed measured 0.06 m/s at
+    5 s. Pins that the key switches the correction and that the correction is what helps."""
+    sets = ["numerics.dx=0.05", "output.vtk=false", "numerics.t_end=2.0",
+            "numerics.wall_renormalisation=false", "output.progress=false"]
+    _, summary = run_scene(repo_root / "examples/hydrostatic_2d/hydrostatic.toml", tmp_path, sets=sets)
+    assert summary["metrics"]["max_speed_m_s"] > 10 * 1e-3 * math.sqrt(G * 1.0)
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "measured: 3D, dx = 0.05 m (10 particles per side), the corner particle leaves through the "
-    "bottom at t = 3.5 s (blow-up detected, exit 3): the side-wall creep pushes it into the "
-    "corner faster than the partial-Riemann wall flux repels it"))
+    "measured, 3D, dx = 0.05 m (10 particles per side), t = 5 s: bottom force +2.6 % of M g, "
+    "bottom-centre pressure -3.8 % of rho g H, spurious speed 9.7e-3 m/s against 2.2e-3"))
 def test_hydrostatic_3d_five_seconds(run_scene, repo_root, tmp_path):
     _, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_3d/hydrostatic.toml", 5.0)
     m = summary["metrics"]
     mass = float(np.asarray(read_fluid_csv(tmp_path)["mass"])[-1])
     assert m["walls"]["bottom"]["force_N"][2] == pytest.approx(-mass * G, rel=0.01)
     assert m["probes"]["bottom_centre"]["pressure_final_Pa"] == pytest.approx(RHO0 * G * 0.5, rel=0.01)
+    assert m["max_speed_m_s"] < 1e-3 * math.sqrt(G * 0.5)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "measured 0.062 m/s (2D, dx = 0.05, t = 5 s) against 3.1e-3 m/s: particles next to a side "
-    "wall see a truncated kernel, so the pair sum gives only ~75 % of the tangential "
-    "(vertical) pressure gradient there and the wall column creeps down; see docs/validation.md"))
-def test_hydrostatic_spurious_speed_2d(run_scene, repo_root, tmp_path):
-    _, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_2d/hydrostatic.toml", 5.0)
-    assert summary["metrics"]["max_speed_m_s"] < 1e-3 * math.sqrt(G * 1.0)
-
-
-@pytest.mark.xfail(strict=True, reason=(
-    "measured: the corner particle of the 2D tank leaves the domain through the corner at "
-    "t = 5.4 s (blow-up detected at step 5398, exit 3), same cause as the 3D case"))
-def test_hydrostatic_long_run_stays_at_rest(run_scene, repo_root, tmp_path):
-    """60 s at rest: completes, kinetic energy stays below 1 % of M g * 1 cm."""
-    _, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_2d/hydrostatic.toml", 60.0)
+def test_hydrostatic_3d_stays_in_the_tank(run_scene, repo_root, tmp_path):
+    """3D, 5 s: no particle leaves the tank (before the wall renormalisation a corner
+    particle leaked through the bottom at 3.5 s) and the mass is exact."""
+    _, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_3d/hydrostatic.toml", 5.0)
     assert summary["status"] == "completed"
-    ke = np.asarray(read_fluid_csv(tmp_path)["kinetic_energy"])
-    assert ke[-1] < 0.01 * 98.0
-
-
-def test_blow_up_of_the_long_run_is_reported(run_scene, repo_root, tmp_path):
-    """Whatever the long run does, it never ends silently: either it completes, or it stops
-    with exit 3, a summary saying blow_up, and the last good state on disk."""
-    proc, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_2d/hydrostatic.toml",
-                         8.0, check=False)
-    if proc.returncode == 0:
-        assert summary["status"] == "completed"
-    else:
-        assert proc.returncode == 3 and summary["status"] == "blow_up"
-        assert (tmp_path / "blowup_last_good.vtu").exists()
+    assert abs(summary["metrics"]["mass_relative_change"]) < 1e-12

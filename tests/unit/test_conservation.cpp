@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "sph_ale/rk3.hpp"
@@ -86,6 +87,7 @@ INSTANTIATE_TEST_SUITE_P(Orders, FreeSpaceConservation,
 TEST(ClosedBoxConservation, FluidMomentumChangeEqualsWallImpulse) {
   for (int dim : {2, 3}) {
     SimConfig c = base_config(dim, 2);
+    c.wall_renormalisation = false;  // the exactly conservative form
     WallSpec w;
     w.name = "box";
     w.min = Vec3::Zero();
@@ -103,5 +105,34 @@ TEST(ClosedBoxConservation, FluidMomentumChangeEqualsWallImpulse) {
     EXPECT_GT(change.norm(), 1e-3 * t0.mass);
     // ...and is balanced exactly by the impulse on the walls (action = reaction)
     EXPECT_LT((change + rec.impulse).norm() / t0.mass, 1e-12) << "dim " << dim;
+  }
+}
+
+// With the wall renormalisation on (the default), the momentum given to particles beside
+// walls is T_i^-1 times the conservative flux and the wall loads use the local pressure,
+// so the exchange with the walls is no longer exact. This characterises the gap on a
+// violent case (random velocities of 0.3 m/s against the walls, 40 steps): measured
+// 8.0 % (2D) and 11.3 % (3D) of the fluid momentum change. The bound, 15 %, is a
+// regression guard; the hydrostatic tests check that the loads are right at rest, and
+// numerics.wall_renormalisation = false restores the exact exchange (test above).
+TEST(ClosedBoxConservation, WallRenormalisationImbalanceIsBounded) {
+  for (int dim : {2, 3}) {
+    SimConfig c = base_config(dim, 2);
+    WallSpec w;
+    w.name = "box";
+    w.min = Vec3::Zero();
+    w.max = dim == 2 ? Vec3(0.6, 0.6, 0.0) : Vec3(0.4, 0.4, 0.4);
+    c.walls.push_back(w);
+    Solver s(c);
+    perturb(s, dim);
+    ImpulseRecorder rec;
+    const FluidTotals t0 = s.totals();
+    for (int k = 0; k < 40; ++k) s.step(0.0, 1e300, &rec);
+    const FluidTotals t1 = s.totals();
+    EXPECT_LT(std::abs(t1.mass - t0.mass) / t0.mass, 1e-12) << "dim " << dim;
+    const Vec3 change = t1.momentum - t0.momentum;
+    const double imbalance = (change + rec.impulse).norm() / change.norm();
+    std::printf("dim %d: momentum change %.4g, imbalance %.4g of it\n", dim, change.norm(), imbalance);
+    EXPECT_LT(imbalance, 0.15) << "dim " << dim;
   }
 }

@@ -93,10 +93,13 @@ class Solver {
   void build_neighbours();
   void compute_gradients();
   void compute_fluxes();
+  template <bool Muscl, Limiter Lim>
+  void compute_pair_fluxes();
   void compute_element_loads();
   void rhs(double t, int stage, double dt, BoundaryMotion* motion);
   PrimitiveState wall_side_state(std::size_t i, const Vec3& at) const;
   void compute_wall_factors();
+  Mat3 wall_renormalisation_matrix(std::size_t i) const;
 
   SimConfig config_;
   TaitEOS eos_;
@@ -109,11 +112,17 @@ class Solver {
   // CSR neighbour lists (capacity reused between stages)
   std::vector<std::size_t> pair_start_, pair_j_;
   std::vector<Vec3> pair_grad_;  // grad_i W_ij
+  std::vector<double> pair_dw_;  // |W'(r_ij)|
+  std::vector<std::size_t> pair_reverse_;  // for j < i: slot of i in j's list
+  std::vector<double> pair_flux_m_;        // for i < j: 2 w_i w_j |W'| mass flux i -> j
+  std::vector<Vec3> pair_flux_mom_;        // same for momentum
   std::vector<std::size_t> wall_start_, wall_b_;
   std::vector<double> wall_w_;   // W_ib times the consistency factor
   std::vector<std::size_t> count_;
   std::vector<double> p_spread_, u_spread_;
   std::vector<double> wall_pstar_;  // P* of each particle-element pair
+  std::vector<Mat3> wall_renorm_;   // T_i^-1 near walls, identity elsewhere
+  std::vector<double> wall_omega_;  // 1: truncation explained by walls, 0: free surface
 
   bool parallel_ = true;
   double time_ = 0.0;
