@@ -60,6 +60,9 @@ TARGET = 0.02    # "2 % front error"
 
 
 # ----------------------------------------------------------------------------- helpers
+
+LIGGGHTS_C0 = 62.64  # m/s, `variable c0` of liggghts_sph/in.dambreak_2d
+
 def log(msg: str) -> None:
     print(msg, flush=True)
 
@@ -247,7 +250,9 @@ def run_liggghts(dx: float, t_end: float, out: Path, args, extra_vars: dict) -> 
 # ----------------------------------------------------------------------------- ours run
 def run_ours(dx: float, t_end: float, threads: int, out: Path, args) -> dict:
     d = out / f"ours_t{threads}_dx{fmt_dx(dx)}"
-    sets = [f"numerics.dx={dx:g}", f"numerics.t_end={t_end:g}",
+    # the same sound speed in both codes (the LIGGGHTS input's c0), so the comparison is
+    # of methods, not of weak-compressibility settings; --ours-set can override it
+    sets = [f"numerics.dx={dx:g}", f"numerics.t_end={t_end:g}", f"fluid.c0={LIGGGHTS_C0:g}",
             f"output.interval={args.interval:g}", "output.vtk=false", *args.ours_set]
     cmd = [str(args.exe), "run", str(args.scene), "--out", str(d)]
     for s in sets:

@@ -87,7 +87,7 @@ const std::vector<KeySpec>& keys() {
        .description = "reference density", .min = 0.0, .min_exclusive = true,
        .set = [](Target& t, const Value& v) { t.cfg.rho0 = v.number; }},
       {.path = "fluid.c0", .type = T::Number, .default_text = "0", .unit = "m/s",
-       .description = "numerical speed of sound; 0 = automatic, 10 sqrt(2 g H_max) of the "
+       .description = "numerical speed of sound; 0 = automatic, 20 sqrt(g H_max) of the "
                       "fluid blocks",
        .min = 0.0,
        .set = [](Target& t, const Value& v) { t.cfg.c0 = v.number; }},

@@ -164,6 +164,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   metrics["max_speed_m_s"] = fin.max_speed;
   metrics["max_speed_seen_m_s"] = solver.max_speed_seen();
   metrics["kinetic_energy_J"] = fin.kinetic_energy;
+  metrics["wall_penetrations"] = solver.wall_penetrations();
   metrics["mass_relative_change"] = (fin.mass - initial.mass) / initial.mass;
   metrics["momentum_final"] = vec_json(fin.momentum, dim);
   nlohmann::json walls = nlohmann::json::object();

@@ -21,7 +21,9 @@ double automatic_c0(const SimConfig& cfg) {
     const Vec3 down = cfg.gravity / g;
     for (const auto& b : cfg.blocks) H = std::max(H, std::abs((b.max - b.min).dot(down)));
   }
-  return 10.0 * std::sqrt(2.0 * g * H);
+  // ten times the Ritter front speed 2 sqrt(g H), the fastest a column of height H
+  // collapses: keeps c0 >= 10 u_max (density variations below 1 %) for dam breaks
+  return 20.0 * std::sqrt(g * H);
 }
 }  // namespace
 
@@ -526,9 +528,48 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
   }
   for (std::size_t b = 0; b < elements_.size(); ++b)
     elements_.x[b] = element_x0_[b] + dt * elements_.u[b];
+  penetrations_ += enforce_impermeability();
   time_ += dt;
   ++steps_;
   return dt;
+}
+
+// Safeguard against particles tunnelling through a wall in violent impacts (the partial
+// Riemann flux repels a particle only while it is within 2h of the elements, and a
+// particle that crossed the wall loses its neighbours). A particle found behind an
+// element, within its footprint and within 2h of its plane, is mirrored back across the
+// plane and its normal velocity relative to the wall is reversed (elastic reflection).
+// Counted in summary.json (metrics.wall_penetrations); zero in the hydrostatic and
+// dam-break tests, so there it changes nothing.
+std::size_t Solver::enforce_impermeability() {
+  Particles& P = particles_;
+  const SurfaceElements& E = elements_;
+  if (E.size() == 0) return 0;
+  element_grid_.build(E.x);
+  const double support = kernel_.support();
+  const double half = config_.dimension == 2 ? 0.5 : 0.5 * std::sqrt(2.0);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    double best_d = 0.0;
+    std::size_t best_b = E.size();
+    element_grid_.for_each_near(P.x[i], [&](std::size_t b) {
+      const Vec3 r = P.x[i] - E.x[b];
+      const double d = r.dot(E.n[b]);
+      if (d >= 0.0 || d <= -support) return;
+      const double lateral = (r - d * E.n[b]).norm();
+      const double size = config_.dimension == 2 ? E.area[b] : std::sqrt(E.area[b]);
+      if (lateral > half * size) return;
+      if (d < best_d) { best_d = d; best_b = b; }
+    });
+    if (best_b == E.size()) continue;
+    const Vec3& nb = E.n[best_b];
+    P.x[i] -= 2.0 * best_d * nb;
+    const Vec3 u = P.mom[i] / P.m[i];
+    const double un_rel = (u - E.u[best_b]).dot(nb);
+    if (un_rel < 0.0) P.mom[i] -= 2.0 * P.m[i] * un_rel * nb;
+    ++count;
+  }
+  return count;
 }
 
 std::optional<BlowUp> Solver::check_state() const {

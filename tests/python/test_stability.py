@@ -2,25 +2,28 @@
 below 10 u_max. The driver must detect a blow-up at the step it happens, keep the last good
 state, and stop with a message naming the step, the particle and the quantity.
 
-Measured limit (2D dam break, dx = 0.04 m, h/dx = 1.5, SSP-RK3, MUSCL): stable at
-numerics.cfl = 2.0, blow-up at 2.5 within 40 steps (the CFL is on h = 1.5 dx, so the
-limit is ~3 dx/(c + |u|)). Above ~3 the body-force limit takes over as the instability
-grows and shrinks dt, which hides the acoustic limit, so the pinned pair is 2.0 / 2.5.
+Measured limit (2D dam break, dx = 0.04 m, h/dx = 1.5, SSP-RK3, MUSCL, c0 = 88.6 m/s) with
+the body-force limit switched off (numerics.force_cfl = 100): stable at numerics.cfl = 1.0,
+blow-up at 1.2 (step 119), 1.35 (step 39) and 1.5 (step 11). The CFL is on h = 1.5 dx, so
+the limit is ~1.5 dx/(c + |u|); the default 0.6 keeps a margin of 1.7. With the default
+body-force limit (0.25 sqrt(h/|a|)) the step shrinks as soon as accelerations grow, and
+runs at cfl up to 5 complete: that limit, not the acoustic one, then sets the cost.
 """
 import json
 import re
 
 DAM = "examples/dambreak_2d/dambreak.toml"
 BASE = ["numerics.dx=0.04", "numerics.t_end=0.3", "output.vtk=false", "output.interval=0.05"]
+NO_FORCE_LIMIT = ["numerics.force_cfl=100"]
 
 
 def test_cfl_below_limit_runs(run_scene, repo_root, tmp_path):
-    _, s = run_scene(repo_root / DAM, tmp_path, sets=BASE + ["numerics.cfl=2.0"])
+    _, s = run_scene(repo_root / DAM, tmp_path, sets=BASE + NO_FORCE_LIMIT + ["numerics.cfl=1.0"])
     assert s["status"] == "completed"
 
 
 def test_cfl_above_limit_is_detected(run_scene, repo_root, tmp_path):
-    proc, s = run_scene(repo_root / DAM, tmp_path, sets=BASE + ["numerics.cfl=2.5"], check=False)
+    proc, s = run_scene(repo_root / DAM, tmp_path, sets=BASE + NO_FORCE_LIMIT + ["numerics.cfl=1.5"], check=False)
     assert proc.returncode == 3
     err = [l for l in proc.stderr.splitlines() if l.startswith("error:")]
     assert len(err) == 1
@@ -35,3 +38,11 @@ def test_low_sound_speed_warns(run_scene, repo_root, tmp_path):
     proc, s = run_scene(repo_root / DAM, tmp_path, sets=BASE + ["fluid.c0=20"], check=False)
     assert "exceeds c0/10" in proc.stderr
     assert s["c0_warning"] is True
+
+
+def test_body_force_limit_stabilises_a_large_cfl(run_scene, repo_root, tmp_path):
+    """cfl = 3 with the default body-force limit completes, because dt drops below the
+    acoustic value once accelerations grow (measured dt_min 1.5e-4 s vs 2.0e-3 s)."""
+    _, s = run_scene(repo_root / DAM, tmp_path, sets=BASE + ["numerics.cfl=3.0"])
+    assert s["status"] == "completed"
+    assert s["dt_min_s"] < 0.5 * 3.0 * 0.06 / s["c0"]

@@ -48,7 +48,7 @@ struct SimConfig {
 
   // fluid
   double rho0 = 1000.0;    // kg/m^3
-  double c0 = 0.0;         // m/s; 0 = 10 sqrt(2 g H_max) from the fluid blocks
+  double c0 = 0.0;         // m/s; 0 = 20 sqrt(g H_max) from the fluid blocks
   double gamma = 7.0;
   Vec3 gravity = Vec3(0.0, -9.81, 0.0);  // m/s^2
 

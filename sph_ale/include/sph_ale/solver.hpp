@@ -87,6 +87,7 @@ class Solver {
   FluidTotals totals() const;
   double probe_pressure(const Vec3& position) const;  // Shepard-normalised kernel sum
   double max_speed_seen() const { return max_speed_seen_; }
+  std::size_t wall_penetrations() const { return penetrations_; }
 
  private:
   void update_derived();
@@ -99,6 +100,7 @@ class Solver {
   void rhs(double t, int stage, double dt, BoundaryMotion* motion);
   PrimitiveState wall_side_state(std::size_t i, const Vec3& at) const;
   void compute_wall_factors();
+  std::size_t enforce_impermeability();
   Mat3 wall_renormalisation_matrix(std::size_t i) const;
 
   SimConfig config_;
@@ -127,6 +129,7 @@ class Solver {
   bool parallel_ = true;
   double time_ = 0.0;
   std::size_t steps_ = 0;
+  std::size_t penetrations_ = 0;
   double max_signal_ = 0.0, max_accel_ = 0.0;
   double max_speed_seen_ = 0.0;
 };
