@@ -21,15 +21,19 @@ from sph_post.reference import load_csv  # noqa: E402
 H, G, RHO = 0.6, 9.81, 1000.0
 
 
-def impact(t_nd, p_nd):
-    """First impact: time the pressure first exceeds 0.1 rho g H, and the peak within 1 time unit."""
-    above = np.nonzero(p_nd > 0.1)[0]
+def impact(t_nd, p_nd, window=0.5, smooth=0.1):
+    """First impact: onset = first time |p| exceeds 0.1 rho g H (the simulated signal rings
+    acoustically, so its sign at arrival is not reliable); peak = maximum of the running
+    mean over `smooth` time units within `window` after the onset."""
+    t_nd, p_nd = np.asarray(t_nd, float), np.asarray(p_nd, float)
+    above = np.nonzero(np.abs(p_nd) > 0.1)[0]
     if len(above) == 0:
         return None, None, None
     t0 = t_nd[above[0]]
-    window = (t_nd >= t0) & (t_nd <= t0 + 1.0)
-    k = np.argmax(np.where(window, p_nd, -np.inf))
-    return float(t0), float(t_nd[k]), float(p_nd[k])
+    smoothed = np.array([p_nd[np.abs(t_nd - t) <= 0.5 * smooth].mean() for t in t_nd])
+    sel = (t_nd >= t0) & (t_nd <= t0 + window)
+    k = np.flatnonzero(sel)[np.argmax(smoothed[sel])]
+    return float(t0), float(t_nd[k]), float(smoothed[k])
 
 
 def main(out_dir):

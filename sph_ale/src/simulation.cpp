@@ -165,6 +165,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   metrics["max_speed_seen_m_s"] = solver.max_speed_seen();
   metrics["kinetic_energy_J"] = fin.kinetic_energy;
   metrics["wall_penetrations"] = solver.wall_penetrations();
+  metrics["wall_penetration_max_depth_m"] = solver.wall_penetration_max_depth();
   metrics["mass_relative_change"] = (fin.mass - initial.mass) / initial.mass;
   metrics["momentum_final"] = vec_json(fin.momentum, dim);
   nlohmann::json walls = nlohmann::json::object();

@@ -539,8 +539,10 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
 // particle that crossed the wall loses its neighbours). A particle found behind an
 // element, within its footprint and within 2h of its plane, is mirrored back across the
 // plane and its normal velocity relative to the wall is reversed (elastic reflection).
-// Counted in summary.json (metrics.wall_penetrations); zero in the hydrostatic and
-// dam-break tests, so there it changes nothing.
+// Counted in summary.json (metrics.wall_penetrations, wall_penetration_max_depth_m). On
+// the Buchner dam break (dx = 0.02 m) there are 60, most of them the front-tip particle
+// grazing the bed at ~1e-6 m, the deepest 3.6e-4 m (0.02 dx); without the safeguard a
+// particle leaked out of the tank at t = 1.5 s.
 std::size_t Solver::enforce_impermeability() {
   Particles& P = particles_;
   const SurfaceElements& E = elements_;
@@ -563,6 +565,7 @@ std::size_t Solver::enforce_impermeability() {
     });
     if (best_b == E.size()) continue;
     const Vec3& nb = E.n[best_b];
+    max_penetration_depth_ = std::max(max_penetration_depth_, -best_d);
     P.x[i] -= 2.0 * best_d * nb;
     const Vec3 u = P.mom[i] / P.m[i];
     const double un_rel = (u - E.u[best_b]).dot(nb);

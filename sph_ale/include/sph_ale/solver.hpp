@@ -88,6 +88,7 @@ class Solver {
   double probe_pressure(const Vec3& position) const;  // Shepard-normalised kernel sum
   double max_speed_seen() const { return max_speed_seen_; }
   std::size_t wall_penetrations() const { return penetrations_; }
+  double wall_penetration_max_depth() const { return max_penetration_depth_; }
 
  private:
   void update_derived();
@@ -130,6 +131,7 @@ class Solver {
   double time_ = 0.0;
   std::size_t steps_ = 0;
   std::size_t penetrations_ = 0;
+  double max_penetration_depth_ = 0.0;
   double max_signal_ = 0.0, max_accel_ = 0.0;
   double max_speed_seen_ = 0.0;
 };
