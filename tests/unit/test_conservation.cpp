@@ -84,27 +84,39 @@ INSTANTIATE_TEST_SUITE_P(Orders, FreeSpaceConservation,
                          ::testing::Values(std::make_tuple(2, 1), std::make_tuple(2, 2),
                                            std::make_tuple(3, 2)));
 
+struct ClosedBoxRun {
+  double mass_change;  // relative
+  Vec3 momentum_change;
+  Vec3 wall_impulse;
+  double mass;
+};
+
+// A perturbed fluid block in a closed box, 40 steps, with the RK3-weighted wall impulse.
+ClosedBoxRun run_closed_box(int dim, bool wall_renormalisation) {
+  SimConfig c = base_config(dim, 2);
+  c.wall_renormalisation = wall_renormalisation;
+  WallSpec w;
+  w.name = "box";
+  w.min = Vec3::Zero();
+  w.max = dim == 2 ? Vec3(0.6, 0.6, 0.0) : Vec3(0.4, 0.4, 0.4);
+  c.walls.push_back(w);
+  Solver s(c);
+  perturb(s, dim);
+  ImpulseRecorder rec;
+  const FluidTotals t0 = s.totals();
+  for (int k = 0; k < 40; ++k) s.step(0.0, 1e300, &rec);
+  const FluidTotals t1 = s.totals();
+  return {std::abs(t1.mass - t0.mass) / t0.mass, t1.momentum - t0.momentum, rec.impulse, t0.mass};
+}
+
 TEST(ClosedBoxConservation, FluidMomentumChangeEqualsWallImpulse) {
   for (int dim : {2, 3}) {
-    SimConfig c = base_config(dim, 2);
-    c.wall_renormalisation = false;  // the exactly conservative form
-    WallSpec w;
-    w.name = "box";
-    w.min = Vec3::Zero();
-    w.max = dim == 2 ? Vec3(0.6, 0.6, 0.0) : Vec3(0.4, 0.4, 0.4);
-    c.walls.push_back(w);
-    Solver s(c);
-    perturb(s, dim);
-    ImpulseRecorder rec;
-    const FluidTotals t0 = s.totals();
-    for (int k = 0; k < 40; ++k) s.step(0.0, 1e300, &rec);
-    const FluidTotals t1 = s.totals();
-    EXPECT_LT(std::abs(t1.mass - t0.mass) / t0.mass, 1e-12) << "dim " << dim;
-    const Vec3 change = t1.momentum - t0.momentum;
+    const ClosedBoxRun r = run_closed_box(dim, false);  // the exactly conservative form
+    EXPECT_LT(r.mass_change, 1e-12) << "dim " << dim;
     // the fluid hits the walls: the change is far from round-off...
-    EXPECT_GT(change.norm(), 1e-3 * t0.mass);
+    EXPECT_GT(r.momentum_change.norm(), 1e-3 * r.mass);
     // ...and is balanced exactly by the impulse on the walls (action = reaction)
-    EXPECT_LT((change + rec.impulse).norm() / t0.mass, 1e-12) << "dim " << dim;
+    EXPECT_LT((r.momentum_change + r.wall_impulse).norm() / r.mass, 1e-12) << "dim " << dim;
   }
 }
 
@@ -117,22 +129,11 @@ TEST(ClosedBoxConservation, FluidMomentumChangeEqualsWallImpulse) {
 // numerics.wall_renormalisation = false restores the exact exchange (test above).
 TEST(ClosedBoxConservation, WallRenormalisationImbalanceIsBounded) {
   for (int dim : {2, 3}) {
-    SimConfig c = base_config(dim, 2);
-    WallSpec w;
-    w.name = "box";
-    w.min = Vec3::Zero();
-    w.max = dim == 2 ? Vec3(0.6, 0.6, 0.0) : Vec3(0.4, 0.4, 0.4);
-    c.walls.push_back(w);
-    Solver s(c);
-    perturb(s, dim);
-    ImpulseRecorder rec;
-    const FluidTotals t0 = s.totals();
-    for (int k = 0; k < 40; ++k) s.step(0.0, 1e300, &rec);
-    const FluidTotals t1 = s.totals();
-    EXPECT_LT(std::abs(t1.mass - t0.mass) / t0.mass, 1e-12) << "dim " << dim;
-    const Vec3 change = t1.momentum - t0.momentum;
-    const double imbalance = (change + rec.impulse).norm() / change.norm();
-    std::printf("dim %d: momentum change %.4g, imbalance %.4g of it\n", dim, change.norm(), imbalance);
+    const ClosedBoxRun r = run_closed_box(dim, true);
+    EXPECT_LT(r.mass_change, 1e-12) << "dim " << dim;
+    const double imbalance = (r.momentum_change + r.wall_impulse).norm() / r.momentum_change.norm();
+    std::printf("dim %d: momentum change %.4g, imbalance %.4g of it\n", dim,
+                r.momentum_change.norm(), imbalance);
     EXPECT_LT(imbalance, 0.15) << "dim " << dim;
   }
 }
