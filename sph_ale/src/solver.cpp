@@ -185,9 +185,15 @@ void Solver::compute_wall_factors() {
     wall_renorm_[i].setIdentity();
     wall_omega_[i] = 0.0;
     if (k0 == k1) continue;
+    // one pass over the pairs: gamma_i and the pair part of T_i (wall renormalisation)
     Vec3 gamma = Vec3::Zero();
-    for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k)
-      gamma += P.w[pair_j_[k]] * pair_grad_[k];
+    Mat3 t_pairs = Mat3::Zero();
+    for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+      const std::size_t j = pair_j_[k];
+      const Vec3 gw = P.w[j] * pair_grad_[k];
+      gamma += gw;
+      t_pairs += gw * (P.x[j] - P.x[i]).transpose();
+    }
     Vec3 axis[kMaxClusters];
     Vec3 beta[kMaxClusters];
     int nc = 0;
@@ -244,7 +250,7 @@ void Solver::compute_wall_factors() {
     wall_omega_[i] = omega;
     if (config_.wall_renormalisation) {
       if (omega > 0.0)
-        wall_renorm_[i] = omega * wall_renormalisation_matrix(i) + (1.0 - omega) * Mat3::Identity();
+        wall_renorm_[i] = omega * wall_renormalisation_matrix(i, t_pairs) + (1.0 - omega) * Mat3::Identity();
     }
   }
 }
@@ -258,13 +264,9 @@ void Solver::compute_wall_factors() {
 // (renormalisation in the spirit of Randles & Libersky 1996 and of the kernel-fraction
 // normalisation of Ferrand et al. 2013), so that hydrostatic states balance exactly.
 // Where T_i is ill-conditioned (isolated or splashing particles) no correction is made.
-Mat3 Solver::wall_renormalisation_matrix(std::size_t i) const {
+Mat3 Solver::wall_renormalisation_matrix(std::size_t i, const Mat3& t_pairs) const {
   const Particles& P = particles_;
-  Mat3 T = Mat3::Zero();
-  for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
-    const std::size_t j = pair_j_[k];
-    T += P.w[j] * pair_grad_[k] * (P.x[j] - P.x[i]).transpose();
-  }
+  Mat3 T = t_pairs;  // sum_j w_j grad_i W_ij r_ij^T, summed with gamma_i
   for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
     const std::size_t b = wall_b_[k];
     T -= 2.0 * elements_.area[b] * wall_w_[k] * elements_.n[b] * (elements_.x[b] - P.x[i]).transpose();

@@ -102,7 +102,7 @@ class Solver {
   PrimitiveState wall_side_state(std::size_t i, const Vec3& at) const;
   void compute_wall_factors();
   std::size_t enforce_impermeability();
-  Mat3 wall_renormalisation_matrix(std::size_t i) const;
+  Mat3 wall_renormalisation_matrix(std::size_t i, const Mat3& t_pairs) const;
 
   SimConfig config_;
   TaitEOS eos_;
