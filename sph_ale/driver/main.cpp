@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "coupling/bodies_run.hpp"
 #include "scene.hpp"
 #include "sph_ale/simulation.hpp"
 
@@ -30,10 +31,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
-    sph_ale::SimConfig config = sph_ale::scene::load_scene(scene_path, overrides);
+    sph_ale::scene::Scene scene = sph_ale::scene::load_scene(scene_path, overrides);
     const std::string name = std::filesystem::path(scene_path).stem().string();
-    config.out_dir = out_dir.empty() ? "out/" + name : out_dir;
-    const sph_ale::RunOutcome outcome = sph_ale::run_simulation(config, scene_path);
+    scene.out_dir = out_dir.empty() ? "out/" + name : out_dir;
+    coupling::BodiesRun bodies(scene.bodies);
+    const sph_ale::SimConfig& config = scene;
+    const sph_ale::RunOutcome outcome =
+        sph_ale::run_simulation(config, scene_path, scene.bodies.bodies.empty() ? nullptr : &bodies);
     if (outcome.exit_code != 0) {
       std::cerr << "error: " << outcome.message << std::endl;
     } else {

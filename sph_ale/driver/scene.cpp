@@ -159,7 +159,7 @@ class Reader {
       : source_(std::move(source)), base_dir_(base_dir.empty() ? "." : base_dir) {}
 
   void apply_override(toml::table& doc, const std::string& text);
-  SimConfig build(const toml::table& doc);
+  Scene build(const toml::table& doc);
 
  private:
   std::string source_;
@@ -184,9 +184,9 @@ class Reader {
 
   // ---- keys ----
   void process_table(const SectionSpec& sec, const toml::table& tbl, const std::string& prefix,
-                     std::size_t index, SimConfig& cfg);
+                     std::size_t index, Scene& cfg);
   void apply_key(const KeySpec& spec, const toml::node& node, const std::string& key,
-                 std::size_t index, SimConfig& cfg);
+                 std::size_t index, Scene& cfg);
   Value convert(const KeySpec& spec, const toml::node& node, const std::string& key) const;
   double number(const toml::node& node, const std::string& key, const std::string& what) const;
   Vec3 vector(const toml::node& node, const std::string& key) const;
@@ -194,7 +194,7 @@ class Reader {
   void check_choice(const KeySpec& spec, const std::string& s, const std::string& key) const;
 
   // ---- checks across keys ----
-  void validate(SimConfig& cfg);
+  void validate(Scene& cfg);
   void check_inside_domain(const SimConfig& cfg, const Vec3& lo, const Vec3& hi,
                            const std::string& what, const std::string& key_lo,
                            const std::string& key_hi) const;
@@ -368,8 +368,8 @@ void Reader::apply_override(toml::table& doc, const std::string& text) {
   override_of_[display] = text;
 }
 
-SimConfig Reader::build(const toml::table& doc) {
-  SimConfig cfg;
+Scene Reader::build(const toml::table& doc) {
+  Scene cfg;
 
   // Top-level names: sections of the right kind, or top-level keys.
   for (auto&& [k, node] : doc) {
@@ -420,7 +420,7 @@ SimConfig Reader::build(const toml::table& doc) {
 }
 
 void Reader::process_table(const SectionSpec& sec, const toml::table& tbl,
-                           const std::string& prefix, std::size_t index, SimConfig& cfg) {
+                           const std::string& prefix, std::size_t index, Scene& cfg) {
   auto display = [&](std::string_view key) {
     return prefix.empty() ? std::string(key) : prefix + "." + std::string(key);
   };
@@ -484,7 +484,7 @@ void Reader::process_table(const SectionSpec& sec, const toml::table& tbl,
 }
 
 void Reader::apply_key(const KeySpec& spec, const toml::node& node, const std::string& key,
-                       std::size_t index, SimConfig& cfg) {
+                       std::size_t index, Scene& cfg) {
   const Value v = convert(spec, node, key);
   Target t{cfg, index};
   spec.set(t, v);
@@ -623,7 +623,7 @@ void Reader::check_inside_domain(const SimConfig& cfg, const Vec3& lo, const Vec
   }
 }
 
-void Reader::validate(SimConfig& cfg) {
+void Reader::validate(Scene& cfg) {
   check_box(cfg.domain_min, cfg.domain_max, "domain");
   if (dim_ == 3 && !node_of_.count("fluid.gravity") && !override_of_.count("fluid.gravity"))
     cfg.gravity = Vec3(0.0, 0.0, -9.81);
@@ -715,6 +715,61 @@ void Reader::validate(SimConfig& cfg) {
     }
   }
 
+  if (cfg.blocks.empty() && cfg.bodies.bodies.empty())
+    fail("fluid_block", "at least one [[fluid_block]] or [[body]] entry is required, found none");
+  if (cfg.blocks.empty() && !(cfg.max_dt > 0.0))
+    fail("numerics.max_dt", "numerics.max_dt is required in a scene without [[fluid_block]] "
+                            "(the fluid's CFL limit does not apply)");
+
+  for (std::size_t i = 0; i < cfg.bodies.bodies.size(); ++i) {
+    coupling::BodySpec& b = cfg.bodies.bodies[i];
+    using K = coupling::BodySpec::Kind;
+    const std::string p = "body[" + std::to_string(i) + "]";
+    if (!node_of_.count(p + ".name") && !override_of_.count(p + ".name"))
+      b.name = "body" + std::to_string(i);
+    if (!valid_name(b.name))
+      bad(p + ".name", "invalid name " + quote(b.name) + " (use letters, digits, '_', '-' and '.')");
+    if (auto [it, fresh] = wall_names.emplace(b.name, i); !fresh)
+      bad(p + ".name", "duplicate name " + quote(b.name) + " (names are unique among walls and bodies)");
+    const bool has_density = node_of_.count(p + ".density") || override_of_.count(p + ".density");
+    const bool has_mass = node_of_.count(p + ".mass") || override_of_.count(p + ".mass");
+    if (has_density == has_mass)
+      fail(p, p + " (" + quote(b.name) + "): give exactly one of density and mass" +
+                  (has_mass ? ", not both" : ""));
+    if ((b.kind == K::Circle || b.kind == K::Polygon) && dim_ != 2)
+      bad(p + ".type", "circle and polygon bodies are 2D only (dimension = 3); use sphere, box or stl");
+    if ((b.kind == K::Sphere || b.kind == K::Stl) && dim_ != 3)
+      bad(p + ".type", "sphere and stl bodies are 3D only (dimension = 2); use circle, box or polygon");
+    for (const std::string& l : b.locks)
+      if (dim_ == 2 && (l == "z" || l == "rx" || l == "ry"))
+        bad(p + ".locks", "lock " + quote(l) + " does not exist in 2D (there: x, y, rz)");
+    if (b.kind == K::Stl) {
+      const fs::path given(b.file);
+      const fs::path resolved = fs::absolute(given.is_absolute() ? given : base_dir_ / given).lexically_normal();
+      std::error_code ec;
+      if (!fs::is_regular_file(resolved, ec))
+        bad(p + ".file", "STL file '" + resolved.string() + "' not found");
+      try {
+        read_stl(resolved.string());
+      } catch (const StlError& e) {
+        bad(p + ".file", e.what());
+      }
+      b.file = resolved.string();
+    }
+    if (b.kind == K::Circle || b.kind == K::Sphere) {
+      const Vec3 r = Vec3::Constant(b.radius);
+      check_inside_domain(cfg, b.position - r, b.position + r, p + " (" + quote(b.name) + ")",
+                          p + ".position", p + ".position");
+    } else if (b.kind == K::Box) {
+      const double r = 0.5 * b.size.norm();  // any rotation
+      check_inside_domain(cfg, b.position - Vec3::Constant(r), b.position + Vec3::Constant(r),
+                          p + " (" + quote(b.name) + ")", p + ".position", p + ".position");
+    } else if (b.kind == K::Polygon) {
+      for (const Vec3& q : b.points)
+        check_inside_domain(cfg, q, q, p + " (" + quote(b.name) + ")", p + ".points", p + ".points");
+    }
+  }
+
   std::map<std::string, std::size_t> probe_names;
   for (std::size_t i = 0; i < cfg.probes.size(); ++i) {
     const ProbeSpec& pr = cfg.probes[i];
@@ -731,7 +786,7 @@ void Reader::validate(SimConfig& cfg) {
 
 }  // namespace
 
-SimConfig parse_scene_string(const std::string& toml_text,
+Scene parse_scene_string(const std::string& toml_text,
                              const std::vector<std::string>& overrides,
                              const std::string& base_dir, const std::string& source_name) {
   toml::table doc;
@@ -748,7 +803,7 @@ SimConfig parse_scene_string(const std::string& toml_text,
   return reader.build(doc);
 }
 
-SimConfig load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path p(path);

@@ -1,4 +1,4 @@
-// Scene files of the standalone driver: TOML text -> validated SimConfig.
+// Scene files of the standalone driver: TOML text -> validated Scene (fluid + bodies).
 //
 // The keys, their types, defaults, units and ranges are one table (scene_schema.hpp);
 // describe_keys() prints it. Every problem found is thrown as a SceneError whose message
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sph_ale/config.hpp"
+#include "scene_schema.hpp"
 
 namespace sph_ale::scene {
 
@@ -22,11 +22,11 @@ struct SceneError : std::runtime_error {
 // numerics.limiter=minmod), validates, and returns the configuration. Relative STL paths
 // are resolved against the scene file's directory (also when given by an override).
 // SimConfig::out_dir is left at its default (the driver sets it).
-SimConfig load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // The same from a string. `base_dir` resolves relative paths; `source_name` names the
 // text in error messages.
-SimConfig parse_scene_string(const std::string& toml_text,
+Scene parse_scene_string(const std::string& toml_text,
                              const std::vector<std::string>& overrides,
                              const std::string& base_dir, const std::string& source_name);
 

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "coupling/body_spec.hpp"
 #include "sph_ale/config.hpp"
 
 namespace sph_ale::scene {
@@ -41,10 +42,15 @@ struct Value {
   std::vector<Vec3> points;
 };
 
+// A scene: the fluid configuration and the rigid bodies (coupling).
+struct Scene : SimConfig {
+  coupling::BodiesConfig bodies;
+};
+
 // Where a setter writes: the configuration and, for a key of an array section
 // ([[wall]], ...), the index of the entry (0 for plain sections).
 struct Target {
-  SimConfig& cfg;
+  Scene& cfg;
   std::size_t index;
 };
 using Setter = void (*)(Target&, const Value&);
@@ -57,7 +63,7 @@ struct SectionSpec {
   std::size_t min_entries = 0;       // arrays: fewer entries is an error
   std::string_view discriminator;    // arrays: key whose value picks the variant ("type")
   std::string_view description;
-  void (*resize)(SimConfig&, std::size_t) = nullptr;  // arrays: make room for the entries
+  void (*resize)(Scene&, std::size_t) = nullptr;  // arrays: make room for the entries
 };
 
 struct KeySpec {

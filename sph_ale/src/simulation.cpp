@@ -47,9 +47,12 @@ class CsvSeries {
 
 }  // namespace
 
-RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name) {
+RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name,
+                          RunExtension* ext) {
   const auto t_setup = Clock::now();
   Solver solver(config);  // throws on bad geometry before any output exists
+  if (ext) ext->attach(solver);
+  BoundaryMotion* motion = ext ? ext->motion() : nullptr;
   const SimConfig& cfg = solver.config();
   const int dim = cfg.dimension;
 
@@ -68,8 +71,9 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   for (const auto& p : cfg.probes) probe_cols.push_back(p.name);
   CsvSeries probes_csv(dir + "/probes.csv", probe_cols);
   PvdSeries fluid_pvd(dir, "fluid", "vtu"), walls_pvd(dir, "walls", "vtp");
+  if (ext) ext->open(dir);
 
-  solver.evaluate();
+  solver.evaluate(motion);
   const FluidTotals initial = solver.totals();
   double last_dt = 0.0;
   std::vector<double> probe_max(cfg.probes.size(), -1e300), probe_tmax(cfg.probes.size(), 0.0);
@@ -89,6 +93,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       write_elements_vtp(dir + "/" + walls_pvd.next_frame(solver.time()), solver.elements());
       walls_pvd.finish_frame();
     }
+    if (ext) ext->write_frame(solver, dir, vtk && cfg.write_vtk);
   };
   auto sample_probes = [&]() {
     std::vector<double> pr = {solver.time()};
@@ -118,11 +123,22 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   const double eps = 1e-12 * cfg.t_end;
 
   while (solver.time() < cfg.t_end - eps) {
-    last_dt = solver.step(0.0, cfg.t_end - solver.time());
+    const double remaining = cfg.t_end - solver.time();
+    last_dt = solver.step(0.0, cfg.max_dt > 0.0 ? std::min(cfg.max_dt, remaining) : remaining, motion);
     dt_min = std::min(dt_min, last_dt);
     dt_max = std::max(dt_max, last_dt);
-    if (auto bad = solver.check_state()) {
-      solver.restore_step_start();
+    std::optional<BlowUp> bad = solver.check_state();
+    if (!bad && ext)
+      if (auto why = ext->check_state(solver)) {
+        bad = BlowUp{};
+        bad->step = solver.steps();
+        bad->time = solver.time();
+        bad->quantity = "body";
+        bad->message = "blow-up at step " + std::to_string(solver.steps()) + " (t = " +
+                       std::to_string(solver.time()) + " s): " + *why;
+      }
+    if (bad) {
+      solver.restore_step_start(motion);
       status = "blow_up";
       outcome.exit_code = 3;
       outcome.message = bad->message + "; the last good state (step " +
@@ -132,7 +148,8 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
                      {"quantity", bad->quantity}, {"value", bad->value}, {"message", bad->message}};
       break;
     }
-    if (!warned_c0 && solver.max_speed_seen() > 0.1 * cfg.c0) {
+    if (ext) ext->after_step(solver);
+    if (!warned_c0 && solver.particles().size() > 0 && solver.max_speed_seen() > 0.1 * cfg.c0) {
       warned_c0 = true;
       std::cerr << "warning: speed " << solver.max_speed_seen() << " m/s exceeds c0/10 = "
                 << 0.1 * cfg.c0 << " m/s at t = " << solver.time()
@@ -166,7 +183,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   metrics["kinetic_energy_J"] = fin.kinetic_energy;
   metrics["wall_penetrations"] = solver.wall_penetrations();
   metrics["wall_penetration_max_depth_m"] = solver.wall_penetration_max_depth();
-  metrics["mass_relative_change"] = (fin.mass - initial.mass) / initial.mass;
+  metrics["mass_relative_change"] = initial.mass > 0 ? (fin.mass - initial.mass) / initial.mass : 0.0;
   metrics["momentum_final"] = vec_json(fin.momentum, dim);
   nlohmann::json walls = nlohmann::json::object();
   const auto forces = solver.elements().owner_forces();
@@ -179,6 +196,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
                                   {"pressure_max_Pa", probe_max[k]},
                                   {"time_of_max_s", probe_tmax[k]}};
   metrics["probes"] = probes;
+  if (ext) metrics.update(ext->metrics(solver));
 
   nlohmann::json summary = {
       {"scene", scene_name},

@@ -33,6 +33,7 @@ Solver::Solver(const SimConfig& config)
     throw std::invalid_argument("dimension must be 2 or 3, got " + std::to_string(config_.dimension));
   if (!(config_.dx > 0.0)) throw std::invalid_argument("numerics.dx must be > 0");
   if (config_.c0 <= 0.0) config_.c0 = automatic_c0(config_);
+  if (config_.blocks.empty() && !(config_.c0 > 0.0)) config_.c0 = 1.0;  // no fluid: unused
   if (!(config_.c0 > 0.0))
     throw std::invalid_argument("fluid.c0 = 0 (automatic) needs gravity and a fluid column; set fluid.c0");
   if (config_.threads > 0) omp_set_num_threads(config_.threads);
@@ -41,7 +42,7 @@ Solver::Solver(const SimConfig& config)
   eos_.gamma = config_.gamma;
 
   fill_fluid_blocks(config_, eos_, particles_);
-  if (particles_.size() == 0) throw std::invalid_argument("the fluid blocks hold no particle at this dx");
+  if (particles_.size() == 0 && !config_.blocks.empty()) throw std::invalid_argument("the fluid blocks hold no particle at this dx");
 
   for (const WallSpec& w : config_.walls) {
     const int owner = elements_.add_owner(w.name);
@@ -468,20 +469,21 @@ void Solver::compute_element_loads() {
   }
 }
 
-void Solver::rhs(double t, int stage, double dt, BoundaryMotion* motion) {
+void Solver::rhs(double t, int stage, BoundaryMotion* motion) {
   if (motion) motion->set_stage(t, stage, elements_);
   update_derived();
   build_neighbours();
   if (config_.order >= 2) compute_gradients();
   compute_fluxes();
   compute_element_loads();
-  if (motion) motion->stage_loads(t, stage, dt, elements_);
+  if (motion) motion->stage_loads(t, stage, elements_);
 }
 
 void Solver::evaluate(BoundaryMotion* motion) {
-  rhs(time_, 0, 0.0, motion);
+  rhs(time_, 0, motion);
   const Particles& P = particles_;
-  double sig = 0.0, acc = 0.0, vmax = 0.0;
+  double sig = motion && P.size() > 0 ? eos_.c0 + motion->max_element_speed() : 0.0;
+  double acc = 0.0, vmax = 0.0;
   for (std::size_t i = 0; i < P.size(); ++i) {
     const double v = P.u[i].norm();
     vmax = std::max(vmax, v);
@@ -517,7 +519,7 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
       // prescribed wall velocities translate the elements through the stage
       for (std::size_t b = 0; b < elements_.size(); ++b)
         elements_.x[b] = element_x0_[b] + c.c_time * dt * elements_.u[b];
-      rhs(t_stage, static_cast<int>(s), dt, motion);
+      rhs(t_stage, static_cast<int>(s), motion);
     }
     const double a0 = c.a0, a1 = c.a1;
 #pragma omp parallel for schedule(static) if (parallel_)
@@ -527,9 +529,11 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
       P.m[i] = a0 * P.m0[i] + a1 * (P.m[i] + dt * P.dm_dt[i]);
       P.mom[i] = a0 * P.mom0[i] + a1 * (P.mom[i] + dt * P.dmom_dt[i]);
     }
+    if (motion) motion->advance_stage(static_cast<int>(s), dt);
   }
   for (std::size_t b = 0; b < elements_.size(); ++b)
     elements_.x[b] = element_x0_[b] + dt * elements_.u[b];
+  if (motion) motion->end_step(time_ + dt, dt, elements_);
   penetrations_ += enforce_impermeability();
   time_ += dt;
   ++steps_;
@@ -629,10 +633,11 @@ std::optional<BlowUp> Solver::check_state() const {
   return std::nullopt;
 }
 
-void Solver::restore_step_start() {
+void Solver::restore_step_start(BoundaryMotion* motion) {
   Particles& P = particles_;
   P.x = P.x0; P.w = P.w0; P.m = P.m0; P.mom = P.mom0;
   elements_.x = element_x0_;
+  if (motion) motion->restore_step_start(elements_);
 }
 
 FluidTotals Solver::totals() const {

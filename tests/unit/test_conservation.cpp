@@ -51,14 +51,17 @@ class ImpulseRecorder : public BoundaryMotion {
  public:
   Vec3 impulse = Vec3::Zero();
   void set_stage(double, int, SurfaceElements&) override {}
-  void stage_loads(double, int stage, double dt, const SurfaceElements& el) override {
+  void stage_loads(double, int, const SurfaceElements& el) override { stage_force_ = el.owner_forces()[0]; }
+  void advance_stage(int stage, double dt) override {
     static constexpr double weight[3] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
-    if (dt <= 0.0) { pending_ = el.owner_forces()[0]; return; }  // stage 0 (dt not known yet)
-    if (stage == 1) impulse += dt * weight[0] * pending_;
-    impulse += dt * weight[stage] * el.owner_forces()[0];
+    impulse += dt * weight[stage] * stage_force_;
   }
+  void end_step(double, double, SurfaceElements&) override {}
+  void restore_step_start(SurfaceElements&) override {}
+  double max_element_speed() const override { return 0.0; }
+
  private:
-  Vec3 pending_ = Vec3::Zero();
+  Vec3 stage_force_ = Vec3::Zero();
 };
 
 }  // namespace

@@ -66,6 +66,7 @@ struct SimConfig {
   // hydrostatic states balance exactly. Breaks exact fluid-wall momentum exchange by the
   // size of the correction; false keeps the scheme exactly conservative.
   bool wall_renormalisation = true;
+  double max_dt = 0.0;      // s, upper bound of the step; 0 = none (needed without fluid)
   int threads = 0;          // OpenMP threads, 0 = default
 
   // output

@@ -27,14 +27,26 @@
 namespace sph_ale {
 
 // Moves surface elements that belong to bodies and receives their loads; the coupling
-// layer implements it. Called around every Runge-Kutta stage.
+// layer implements it. The solver calls, in every SSP-RK3 step:
+//   for each stage s = 0, 1, 2:  set_stage -> (fluid right-hand side) -> stage_loads
+//                                -> (fluid stage update) -> advance_stage(s, dt)
+//   end_step (after the last stage: contacts, final element placement)
+// so bodies advance with the same stage coefficients as the fluid.
 class BoundaryMotion {
  public:
   virtual ~BoundaryMotion() = default;
   // Set element positions and velocities for the stage evaluated at time t.
   virtual void set_stage(double t, int stage, SurfaceElements& elements) = 0;
   // Element loads of that stage are ready (elements.force, elements.pressure).
-  virtual void stage_loads(double t, int stage, double dt, const SurfaceElements& elements) = 0;
+  virtual void stage_loads(double t, int stage, const SurfaceElements& elements) = 0;
+  // Form the next stage state with the fluid's coefficients (stage s of kSSPRK3).
+  virtual void advance_stage(int stage, double dt) = 0;
+  // The step is complete at time t: final positions of the elements.
+  virtual void end_step(double t, double dt, SurfaceElements& elements) = 0;
+  // The step is discarded (blow-up): back to its start.
+  virtual void restore_step_start(SurfaceElements& elements) = 0;
+  // Largest speed of any element, for the CFL condition.
+  virtual double max_element_speed() const = 0;
 };
 
 struct BlowUp {
@@ -82,7 +94,7 @@ class Solver {
 
   // Checks the state after a step; on failure the caller may restore_step_start().
   std::optional<BlowUp> check_state() const;
-  void restore_step_start();
+  void restore_step_start(BoundaryMotion* motion = nullptr);
 
   FluidTotals totals() const;
   double probe_pressure(const Vec3& position) const;  // Shepard-normalised kernel sum
@@ -98,7 +110,7 @@ class Solver {
   template <bool Muscl, Limiter Lim>
   void compute_pair_fluxes();
   void compute_element_loads();
-  void rhs(double t, int stage, double dt, BoundaryMotion* motion);
+  void rhs(double t, int stage, BoundaryMotion* motion);
   PrimitiveState wall_side_state(std::size_t i, const Vec3& at) const;
   void compute_wall_factors();
   std::size_t enforce_impermeability();

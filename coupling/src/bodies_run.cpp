@@ -1,0 +1,154 @@
+#include "coupling/bodies_run.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "sph_ale/solver.hpp"
+
+namespace coupling {
+
+namespace {
+
+double angle_about_z_deg(const Quat& q) {
+  return 2.0 * std::atan2(q.z(), q.w()) * 180.0 / std::numbers::pi;
+}
+
+nlohmann::json vec_json(const Vec3& v, int dim) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int d = 0; d < dim; ++d) a.push_back(v[d]);
+  return a;
+}
+
+}  // namespace
+
+void BodiesRun::attach(sph_ale::Solver& solver) {
+  const sph_ale::SimConfig& cfg = solver.config();
+  system_ = std::make_unique<BodySystem>(cfg.dimension, cfg.gravity, config_.contact, cfg.dx);
+  for (RigidBody& b : make_bodies(config_, cfg.dimension)) {
+    if (b.shape().min_extent() < 2.0 * cfg.dx) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "body '%s' is %.3g m across, smaller than two dx (2 x %.3g m): "
+                    "the fluid cannot resolve it", b.name().c_str(), b.shape().min_extent(), cfg.dx);
+      throw std::invalid_argument(buf);
+    }
+    system_->add(std::move(b));
+  }
+  system_->attach(solver.elements(), cfg.dx);
+  impulse_at_row_.assign(system_->bodies().size(), Vec3::Zero());
+  tail_impulse0_.assign(system_->bodies().size(), Vec3::Zero());
+  row_interval_ = cfg.output_interval / 100.0;
+  tail_start_ = 0.8 * cfg.t_end;
+}
+
+void BodiesRun::open(const std::string& dir) {
+  csv_.clear();
+  for (const RigidBody& b : system_->bodies()) {
+    auto f = std::make_unique<std::ofstream>(dir + "/body_" + b.name() + ".csv");
+    f->precision(12);
+    *f << "t,x,y,z,qw,qx,qy,qz,angle_deg,vx,vy,vz,wx,wy,wz,fluid_fx,fluid_fy,fluid_fz,"
+          "fluid_tx,fluid_ty,fluid_tz,contact_jx,contact_jy,contact_jz,contact_fx,contact_fy,"
+          "contact_fz\n";
+    csv_.push_back(std::move(f));
+  }
+  contacts_csv_ = std::make_unique<std::ofstream>(dir + "/contacts.csv");
+  contacts_csv_->precision(12);
+  *contacts_csv_ << "t_impact,body,other,approach_speed,normal_impulse\n";
+}
+
+void BodiesRun::write_rows(double t) {
+  const auto& bodies = system_->bodies();
+  const double span = t - last_row_t_;
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const RigidBody& b = bodies[k];
+    const BodyState& s = b.state();
+    const Vec3 w = b.omega();
+    const BodyLoad& l = system_->fluid_loads()[k];
+    const Vec3 J = system_->contact_impulse()[k];
+    const Vec3 f = span > 0 ? Vec3((J - impulse_at_row_[k]) / span) : Vec3(Vec3::Zero());
+    std::ofstream& o = *csv_[k];
+    o << t;
+    for (double v : {s.x.x(), s.x.y(), s.x.z(), s.q.w(), s.q.x(), s.q.y(), s.q.z(),
+                     angle_about_z_deg(s.q), s.v.x(), s.v.y(), s.v.z(), w.x(), w.y(), w.z(),
+                     l.force.x(), l.force.y(), l.force.z(), l.torque.x(), l.torque.y(),
+                     l.torque.z(), J.x(), J.y(), J.z(), f.x(), f.y(), f.z()})
+      o << ',' << v;
+    o << '\n';
+    impulse_at_row_[k] = J;
+  }
+  last_row_t_ = t;
+}
+
+void BodiesRun::after_step(const sph_ale::Solver& solver) {
+  const double t = solver.time();
+  const auto& names = solver.elements().owner_names;
+  const auto& bodies = system_->bodies();
+  for (const Impact& i : system_->contacts().last_impacts()) {
+    const std::string other = i.b >= 0 ? bodies[i.b].name() : names[solver.elements().owner[i.element]];
+    *contacts_csv_ << t - i.before_end << ',' << bodies[i.a].name() << ',' << other << ','
+                   << i.approach_speed << ',' << i.impulse << '\n';
+    ++impacts_;
+  }
+  max_overlap_ = std::max(max_overlap_, system_->contacts().max_overlap());
+  if (tail_t0_ < 0.0 && t >= tail_start_) {
+    tail_t0_ = t;
+    tail_impulse0_ = system_->contact_impulse();
+  }
+  if (t >= next_row_ - 1e-12 * solver.config().t_end) {
+    write_rows(t);
+    next_row_ = t + row_interval_;
+  }
+}
+
+void BodiesRun::write_frame(const sph_ale::Solver& solver, const std::string&, bool) {
+  if (solver.steps() == 0) write_rows(solver.time());
+  for (auto& f : csv_) f->flush();
+  contacts_csv_->flush();
+}
+
+std::optional<std::string> BodiesRun::check_state(const sph_ale::Solver& solver) const {
+  const sph_ale::SimConfig& cfg = solver.config();
+  for (const RigidBody& b : system_->bodies()) {
+    const BodyState& s = b.state();
+    if (!s.x.allFinite() || !s.v.allFinite() || !s.L.allFinite() || !s.q.coeffs().allFinite())
+      return "body '" + b.name() + "' has a non-finite position or velocity";
+    for (int d = 0; d < cfg.dimension; ++d)
+      if (s.x[d] < cfg.domain_min[d] || s.x[d] > cfg.domain_max[d])
+        return "body '" + b.name() + "' left the domain";
+    if (cfg.c0 > 0.0 && solver.particles().size() > 0 && s.v.norm() > cfg.c0)
+      return "body '" + b.name() + "' moves faster than the sound speed c0 (" +
+             std::to_string(s.v.norm()) + " m/s): the explicit coupling is unstable (light body?)";
+  }
+  return std::nullopt;
+}
+
+nlohmann::json BodiesRun::metrics(const sph_ale::Solver& solver) const {
+  const int dim = solver.config().dimension;
+  nlohmann::json out = nlohmann::json::object();
+  const auto& bodies = system_->bodies();
+  const double tail = solver.time() - tail_t0_;
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const RigidBody& b = bodies[k];
+    const BodyState& s = b.state();
+    nlohmann::json j = {
+        {"mass_kg", b.mass()},
+        {"volume_m3", b.shape().measure()},
+        {"position_m", vec_json(s.x, dim)},
+        {"velocity_m_s", vec_json(s.v, dim)},
+        {"angle_deg", angle_about_z_deg(s.q)},
+        {"quaternion_wxyz", {s.q.w(), s.q.x(), s.q.y(), s.q.z()}},
+        {"angular_velocity_rad_s", vec_json(b.omega(), 3)},
+        {"fluid_force_N", vec_json(system_->fluid_loads()[k].force, dim)},
+        {"fluid_torque_Nm", vec_json(system_->fluid_loads()[k].torque, 3)},
+        {"contact_impulse_Ns", vec_json(system_->contact_impulse()[k], dim)},
+        {"kinetic_energy_J", b.kinetic_energy()},
+    };
+    if (tail_t0_ >= 0.0 && tail > 0.0)
+      j["contact_force_mean_last_fifth_N"] =
+          vec_json((system_->contact_impulse()[k] - tail_impulse0_[k]) / tail, dim);
+    out[b.name()] = j;
+  }
+  return {{"bodies", out}, {"impacts", impacts_}, {"contact_max_overlap_m", max_overlap_}};
+}
+
+}  // namespace coupling
