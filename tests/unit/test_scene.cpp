@@ -58,7 +58,7 @@ min = [0, 0]
 max = [2, 1]
 )";
 
-SimConfig parse(const std::string& text, const std::vector<std::string>& overrides = {},
+sph_ale::scene::Scene parse(const std::string& text, const std::vector<std::string>& overrides = {},
                 const std::string& base_dir = ".") {
   return sph_ale::scene::parse_scene_string(text, overrides, base_dir, "scene.toml");
 }
@@ -110,6 +110,23 @@ std::string dump(const SimConfig& c) {
        << vec_text(w.velocity) << "\n";
   }
   for (const auto& p : c.probes) os << "probe " << p.name << " " << vec_text(p.position) << "\n";
+  os << "max_dt " << c.max_dt << "\n";
+  return os.str();
+}
+
+std::string dump(const sph_ale::scene::Scene& s) {
+  std::ostringstream os;
+  os.precision(17);
+  os << dump(static_cast<const SimConfig&>(s));
+  for (const auto& b : s.bodies.bodies) {
+    os << "body " << static_cast<int>(b.kind) << " " << b.name << " " << b.radius << " "
+       << vec_text(b.size) << " " << b.file << " " << b.scale << " " << vec_text(b.translate)
+       << " " << vec_text(b.position) << " " << b.angle_deg << " " << b.density << " " << b.mass
+       << " " << vec_text(b.velocity) << " " << vec_text(b.angular_velocity) << " ["
+       << b.locks.size() << "] " << b.restitution << " " << b.friction << "\n";
+  }
+  const auto& k = s.bodies.contact;
+  os << "contact " << k.rest_speed << " " << k.iterations << " " << k.slop << "\n";
   return os.str();
 }
 
@@ -327,9 +344,20 @@ TEST(Scene, SchemaDefaultsMatchConfigDefaults) {
   dir.write("tetra.stl", kTetraStl);
   const std::string base3d = kMinimal3D + "[[wall]]\ntype = \"stl\"\nfile = \"tetra.stl\"\n";
   const std::string reference3d = dump(parse(base3d, {}, dir.path.string()));
+  const std::string base_body = base2d + "[[body]]\ntype = \"circle\"\nradius = 0.1\nposition = [1, 0.5]\ndensity = 500\n";
+  const std::string reference_body = dump(parse(base_body));
   int checked = 0;
   for (const auto& k : sph_ale::scene::keys()) {
     const std::string_view d = k.default_text;
+    if (k.section() == "body" && !k.required && d != "required" && d != "zero" && d.find('<') == std::string_view::npos &&
+        (k.variants.empty() || std::find(k.variants.begin(), k.variants.end(), "circle") != k.variants.end())) {
+      const std::string o = std::string(k.path).replace(std::string(k.path).find("[]"), 2, ".0") + "=" + std::string(d);
+      SCOPED_TRACE(o);
+      EXPECT_EQ(dump(parse(base_body, {o})), reference_body);
+      ++checked;
+      continue;
+    }
+    if (k.section() == "body") continue;  // stl/box-only body keys and required ones
     if (k.required || d == "zero" || d.find(" in ") != std::string_view::npos ||
         d.find('<') != std::string_view::npos)
       continue;  // not a TOML value
