@@ -756,18 +756,24 @@ void Reader::validate(Scene& cfg) {
       }
       b.file = resolved.string();
     }
-    if (b.kind == K::Circle || b.kind == K::Sphere) {
-      const Vec3 r = Vec3::Constant(b.radius);
-      check_inside_domain(cfg, b.position - r, b.position + r, p + " (" + quote(b.name) + ")",
-                          p + ".position", p + ".position");
-    } else if (b.kind == K::Box) {
-      const double r = 0.5 * b.size.norm();  // any rotation
-      check_inside_domain(cfg, b.position - Vec3::Constant(r), b.position + Vec3::Constant(r),
-                          p + " (" + quote(b.name) + ")", p + ".position", p + ".position");
-    } else if (b.kind == K::Polygon) {
-      for (const Vec3& q : b.points)
-        check_inside_domain(cfg, q, q, p + " (" + quote(b.name) + ")", p + ".points", p + ".points");
-    }
+    // the body's extent (any orientation for boxes) must lie inside the domain
+    auto check_extent = [&](const Vec3& centre, double reach, const std::string& key, const std::string& how) {
+      for (int d = 0; d < dim_; ++d) {
+        const std::string ax = kAxis[d];
+        const bool low = centre[d] - reach < cfg.domain_min[d];
+        if (!low && !(centre[d] + reach > cfg.domain_max[d])) continue;
+        const double edge = low ? centre[d] - reach : centre[d] + reach;
+        fail(key, p + " (" + quote(b.name) + ") extends outside the domain: its edge at " + ax + " = " +
+                      number_text(edge) + " m (" + key + "." + ax + how + ") " + (low ? "< domain.min." : "> domain.max.") +
+                      ax + " = " + number_text(low ? cfg.domain_min[d] : cfg.domain_max[d]));
+      }
+    };
+    if (b.kind == K::Circle || b.kind == K::Sphere)
+      check_extent(b.position, b.radius, p + ".position", " +- radius");
+    else if (b.kind == K::Box)
+      check_extent(b.position, 0.5 * b.size.norm(), p + ".position", " +- half diagonal");
+    else if (b.kind == K::Polygon)
+      for (const Vec3& q : b.points) check_extent(q, 0.0, p + ".points", "");
   }
 
   std::map<std::string, std::size_t> probe_names;
