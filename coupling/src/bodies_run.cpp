@@ -35,6 +35,17 @@ void BodiesRun::attach(sph_ale::Solver& solver) {
     system_->add(std::move(b));
   }
   system_->attach(solver.elements(), cfg.dx);
+  // fluid the bodies occupy at the start is removed (particle centres inside a body)
+  sph_ale::Particles& P = solver.particles();
+  const auto& bodies = system_->bodies();
+  removed_particles_ = P.remove_unless([&](std::size_t i) {
+    for (const RigidBody& b : bodies) {
+      const Vec3 local = b.state().q.conjugate() * (P.x[i] - b.state().x);
+      if (local.norm() <= b.shape().bounding_radius() && b.shape().signed_distance(local).first < 0.0)
+        return false;
+    }
+    return true;
+  });
   impulse_at_row_.assign(system_->bodies().size(), Vec3::Zero());
   tail_impulse0_.assign(system_->bodies().size(), Vec3::Zero());
   row_interval_ = cfg.output_interval / 100.0;
@@ -148,7 +159,8 @@ nlohmann::json BodiesRun::metrics(const sph_ale::Solver& solver) const {
           vec_json((system_->contact_impulse()[k] - tail_impulse0_[k]) / tail, dim);
     out[b.name()] = j;
   }
-  return {{"bodies", out}, {"impacts", impacts_}, {"contact_max_overlap_m", max_overlap_}};
+  return {{"bodies", out}, {"impacts", impacts_}, {"contact_max_overlap_m", max_overlap_},
+          {"fluid_particles_removed_inside_bodies", removed_particles_}};
 }
 
 }  // namespace coupling

@@ -14,6 +14,8 @@
 namespace sph_ale {
 
 namespace {
+constexpr double kMinSingular = 0.5, kMaxSingular = 2.0;  // accepted range of T's singular values
+
 double automatic_c0(const SimConfig& cfg) {
   const double g = cfg.gravity.norm();
   double H = 0.0;
@@ -279,6 +281,13 @@ Mat3 Solver::wall_renormalisation_matrix(std::size_t i, const Mat3& t_pairs) con
   }
   const double det = T.determinant();
   if (!(det > 0.05) || !(det < 20.0)) return Mat3::Identity();
+  // Only moderate corrections: at a flat wall or a tank corner the singular values of T
+  // lie in [0.7, 1.1]; far outside (convex corners of moving bodies, splashes) the
+  // truncation is not the one the correction models, and amplifying the flux there made a
+  // sinking square blow up.
+  const Eigen::JacobiSVD<Mat3> svd(T);
+  const Vec3 sv = svd.singularValues();
+  if (sv.maxCoeff() > kMaxSingular || sv.minCoeff() < kMinSingular) return Mat3::Identity();
   return T.inverse();
 }
 
@@ -402,6 +411,7 @@ void Solver::compute_fluxes() {
   const std::size_t n = P.size();
   const Vec3 g = config_.gravity;
   const SurfaceElements& E = elements_;
+  const double pmin = config_.wall_min_pressure;
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     double dm = 0.0, dw = 0.0;
@@ -426,8 +436,10 @@ void Solver::compute_fluxes() {
       const double W = wall_w_[k];
       const PrimitiveState L = wall_side_state(i, E.x[bidx]);
       const StarState st = solve_wall_riemann(L, E.n[bidx], E.u[bidx], eos_);
-      wall_pstar_[k] = st.p;
-      dmom_wall += 2.0 * E.area[bidx] * W * st.p * E.n[bidx];
+      // a wall pushes but does not pull: below wall_min_pressure the fluid separates
+      const double pstar = std::max(st.p, pmin);
+      wall_pstar_[k] = pstar;
+      dmom_wall += 2.0 * E.area[bidx] * W * pstar * E.n[bidx];
       dw -= E.area[bidx] * (E.u[bidx] - P.u0[i]).dot(E.n[bidx]) * W;
     }
     P.dm_dt[i] = dm;

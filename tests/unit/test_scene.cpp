@@ -110,7 +110,7 @@ std::string dump(const SimConfig& c) {
        << vec_text(w.velocity) << "\n";
   }
   for (const auto& p : c.probes) os << "probe " << p.name << " " << vec_text(p.position) << "\n";
-  os << "max_dt " << c.max_dt << "\n";
+  os << "max_dt " << c.max_dt << " " << c.wall_min_pressure << "\n";
   return os.str();
 }
 

@@ -47,6 +47,7 @@ class BodiesRun : public sph_ale::RunExtension {
   double tail_start_ = 0.0, tail_t0_ = -1.0;
   std::vector<Vec3> tail_impulse0_;
   std::size_t impacts_ = 0;
+  std::size_t removed_particles_ = 0;
   double max_overlap_ = 0.0;
 };
 

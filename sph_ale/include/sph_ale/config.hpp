@@ -66,6 +66,10 @@ struct SimConfig {
   // hydrostatic states balance exactly. Breaks exact fluid-wall momentum exchange by the
   // size of the correction; false keeps the scheme exactly conservative.
   bool wall_renormalisation = true;
+  // Lower bound of the partial-Riemann wall pressure P*: a wall pushes but does not pull
+  // fluid below this (gauge) pressure, so flow separates from walls and bodies (wedge
+  // knuckles, bodies leaving the water) instead of being held by suction.
+  double wall_min_pressure = 0.0;  // Pa
   double max_dt = 0.0;      // s, upper bound of the step; 0 = none (needed without fluid)
   int threads = 0;          // OpenMP threads, 0 = default
 

@@ -43,6 +43,22 @@ struct Particles {
     x0.resize(n); mom0.resize(n); w0.resize(n); m0.resize(n);
   }
 
+  // Keeps the particles for which keep(i) is true (in order); used at set-up, e.g. to
+  // remove the fluid that a body's volume occupies.
+  template <class Keep>
+  std::size_t remove_unless(Keep&& keep) {
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (!keep(i)) continue;
+      x[k] = x[i]; w[k] = w[i]; m[k] = m[i]; mom[k] = mom[i]; u[k] = u[i]; u0[k] = u0[i];
+      rho[k] = rho[i]; p[k] = p[i]; c[k] = c[i];
+      ++k;
+    }
+    const std::size_t removed = size() - k;
+    resize(k);
+    return removed;
+  }
+
   void add(const Vec3& pos, double volume, double mass, const Vec3& velocity) {
     const std::size_t n = size();
     resize(n + 1);

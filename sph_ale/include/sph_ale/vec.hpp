@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/Cholesky>
+#include <Eigen/SVD>
 
 namespace sph_ale {
 using Vec3 = Eigen::Vector3d;

@@ -1,0 +1,67 @@
+"""Falling squares (paper 5.4): the Archimedes equilibria we check against
+(data/reference/floating_square_equilibrium.csv) and the measurements from a run.
+
+A square of side a and relative density s floats corner-down (45 deg) for 9/32 < s < 23/32
+with its lowest corner a sqrt(s) (s <= 1/2) below the water line; a sinking square rests on
+the bed with the contact force (rho_s - rho_w) g a^2 per metre."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .bodies import read_body_csv
+from .outputs import read_summary, read_vtk
+
+RHO_W, G, SIDE = 1000.0, 9.81, 0.1
+
+
+def tilt_deg(angle_deg):
+    """Angle of a face from the horizontal, folded into [-45, 45] (the square's symmetry)."""
+    a = np.asarray(angle_deg, float)
+    return (a + 45.0) % 90.0 - 45.0
+
+
+def corner_down_draft(s: float, a: float = SIDE) -> float:
+    return a * math.sqrt(s) if s <= 0.5 else a * (math.sqrt(2.0) - math.sqrt(1.0 - s))
+
+
+def water_level(out_dir, x_lo=0.02, x_hi=0.12) -> float:
+    """Free-surface height from the last particle frame: the highest particle in a strip
+    away from the body, plus dx/2 (particles sit half a spacing below the surface)."""
+    s = read_summary(out_dir)
+    frames = sorted(p for p in __import__("pathlib").Path(out_dir).glob("fluid_*.vtu"))
+    X = read_vtk(frames[-1])["points"]
+    strip = (X[:, 0] > x_lo) & (X[:, 0] < x_hi)
+    return float(X[strip, 1].max() + 0.5 * s["dx"])
+
+
+def smoothed_contact_force(b, width=0.1):
+    t = np.asarray(b["t"], float)
+    f = np.asarray(b["contact_fy"], float)
+    out = np.array([f[np.abs(t - x) <= 0.5 * width].mean() for x in t])
+    return t, out
+
+
+def equilibrium(out_dir) -> dict:
+    """Final state of a falling-square run against its Archimedes equilibrium."""
+    s = read_summary(out_dir)
+    body = s["metrics"]["bodies"]["square"]
+    rho_s = body["mass_kg"] / body["volume_m3"]
+    r = {"density": rho_s, "dx": s["dx"], "wall_s": s["wall_s"], "t_end": s["simulated_time_s"],
+         "y": body["position_m"][1], "tilt_deg": float(tilt_deg(body["angle_deg"])),
+         "speed": float(np.linalg.norm(body["velocity_m_s"]))}
+    if rho_s < RHO_W:
+        level = water_level(out_dir)
+        # lowest point of the square below the water line
+        half = 0.5 * SIDE
+        th = math.radians(body["angle_deg"])
+        corners = [(math.cos(th) * x - math.sin(th) * y, math.sin(th) * x + math.cos(th) * y)
+                   for x, y in ((-half, -half), (half, -half), (half, half), (-half, half))]
+        lowest = body["position_m"][1] + min(c[1] for c in corners)
+        r.update(water_level=level, draft=level - lowest,
+                 expected_draft_corner_down=corner_down_draft(rho_s / RHO_W))
+    if rho_s > RHO_W:
+        r["contact_force_mean_last_fifth_N_per_m"] = body.get("contact_force_mean_last_fifth_N", [0, 0])[1]
+        r["expected_contact_force_N_per_m"] = (rho_s - RHO_W) * G * SIDE * SIDE
+    return r
