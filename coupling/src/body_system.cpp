@@ -52,7 +52,7 @@ void BodySystem::advance_stage(int stage, double dt) {
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     RigidBody& b = bodies_[k];
     if (stage == 0) start_[k] = b.state();
-    const BodyState f = b.derivative(loads_[k].force + b.mass() * gravity_, loads_[k].torque);
+    const BodyState f = b.stabilised_derivative(loads_[k].force + b.mass() * gravity_, loads_[k].torque);
     b.state() = RigidBody::combine(start_[k], c.a0, b.state(), f, c.a1, dt);
   }
 }
@@ -109,6 +109,7 @@ std::vector<RigidBody> make_bodies(const BodiesConfig& config, int dimension) {
         b.lock(dof);
       }
       b.set_contact(s.restitution, s.friction);
+      b.set_added_mass(s.added_mass_coefficient * config.fluid_density * shape.measure());
       b.state().x = centre;
       b.state().q = Quat(Eigen::AngleAxisd(s.angle_deg * std::numbers::pi / 180.0, Vec3::UnitZ()));
       b.state().v = s.velocity;

@@ -55,6 +55,14 @@ BodyState RigidBody::derivative(const Vec3& force, const Vec3& torque) const {
   return f;
 }
 
+BodyState RigidBody::stabilised_derivative(const Vec3& force, const Vec3& torque) {
+  if (added_mass_ <= 0.0) return derivative(force, torque);
+  BodyState f = derivative(force + added_mass_ * last_accel_, torque);
+  f.v *= mass_ / (mass_ + added_mass_);
+  last_accel_ = f.v;
+  return f;
+}
+
 void RigidBody::apply_impulse(const Vec3& J, const Vec3& p) {
   state_.v += inverse_mass().cwiseProduct(J);
   Vec3 dL = (p - state_.x).cross(J);

@@ -721,6 +721,7 @@ void Reader::validate(Scene& cfg) {
     fail("numerics.max_dt", "numerics.max_dt is required in a scene without [[fluid_block]] "
                             "(the fluid's CFL limit does not apply)");
 
+  cfg.bodies.fluid_density = cfg.rho0;
   for (std::size_t i = 0; i < cfg.bodies.bodies.size(); ++i) {
     coupling::BodySpec& b = cfg.bodies.bodies[i];
     using K = coupling::BodySpec::Kind;

@@ -299,6 +299,11 @@ const std::vector<KeySpec>& keys() {
        .description = "Coulomb friction coefficient of its contacts", .min = 0.0,
        .set = [](Target& t, const Value& v) { t.cfg.bodies.bodies[t.index].friction = v.number; }},
 
+      {.path = "body[].added_mass_coefficient", .type = T::Number, .default_text = "0",
+       .description = "added-mass stabilisation m_a = C rho0 V for light bodies (0 = off; ~1 for round bodies)",
+       .min = 0.0,
+       .set = [](Target& t, const Value& v) { t.cfg.bodies.bodies[t.index].added_mass_coefficient = v.number; }},
+
       // [contact]
       {.path = "contact.rest_speed", .type = T::Number, .default_text = "0", .unit = "m/s",
        .description = "impacts slower than this do not bounce; 0 = max(2|g|dt, sqrt(0.2|g|dx))",

@@ -30,6 +30,10 @@ struct BodySpec {
   std::vector<std::string> locks;    // "x", "y", "z", "rx", "ry", "rz"
   double restitution = 0.8;          // normal coefficient of restitution
   double friction = 0.0;             // Coulomb coefficient
+  // Added-mass stabilisation (rigid_body.hpp): m_a = coefficient * rho_fluid * volume;
+  // 0 = off. About 1 for a circle or sphere-like body; needed below the density ratio
+  // where the explicit coupling goes unstable (docs/validation.md).
+  double added_mass_coefficient = 0.0;
 };
 
 struct ContactConfig {
@@ -42,6 +46,7 @@ struct ContactConfig {
 
 struct BodiesConfig {
   std::vector<BodySpec> bodies;
+  double fluid_density = 1000.0;  // rho0 of the fluid, kg/m^3 (for the added mass)
   ContactConfig contact;
 };
 

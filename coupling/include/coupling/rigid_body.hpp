@@ -56,6 +56,17 @@ class RigidBody {
 
   // Time derivative of the state under a total external force and torque.
   BodyState derivative(const Vec3& force, const Vec3& torque) const;
+
+  // Added-mass stabilisation of the explicit coupling (light bodies): with an estimate
+  // m_a of the added mass, the translation is advanced with
+  //   (m + m_a) dv/dt = F + m_a a_prev
+  // where a_prev is the body's acceleration at the previous stage. At a steady
+  // acceleration this is the plain equation; between stages it damps the exchange that
+  // makes bodies lighter than their added mass unstable. m_a = 0 (default) switches it off.
+  void set_added_mass(double ma) { added_mass_ = ma; }
+  double added_mass() const { return added_mass_; }
+  // Derivative with the stabilisation; updates a_prev.
+  BodyState stabilised_derivative(const Vec3& force, const Vec3& torque);
   // Instantaneous impulse J at a world point (contact): dv = M^-1 J, dL = r x J.
   void apply_impulse(const Vec3& J, const Vec3& world_point);
   // Rigid translation and rotation by a small rotation vector (position projection).
@@ -76,6 +87,8 @@ class RigidBody {
   Mat3 inverse_inertia_body_;
   std::array<bool, 6> locked_{};
   double restitution_ = 0.8, friction_ = 0.0;
+  double added_mass_ = 0.0;
+  Vec3 last_accel_ = Vec3::Zero();
   BodyState state_;
 };
 
