@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job: installs and builds (setup.sh), runs the 2D dam break and plots its surge
-# front against Martin & Moyce (1952) and Koshizuka & Oka (1996).
+# The main job: installs and builds (setup.sh), runs the coupled 2D wedge water entry
+# (a free-falling rigid wedge in SPH-ALE water, dx = 0.01 m, about half a minute) and
+# plots its vertical force and velocity against Zhao et al. (1997).
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -8,12 +9,14 @@ cd "$ROOT"
 
 bash scripts/setup.sh
 
-OUT=out/dambreak_2d
-build/bin/sph-ale run examples/dambreak_2d/dambreak.toml --out "$OUT"
-.venv/bin/python examples/dambreak_2d/plot.py "$OUT"
+OUT=out/wedge_entry
+build/bin/sph-ale run examples/wedge_entry/wedge.toml --out "$OUT"
+.venv/bin/python examples/wedge_entry/plot.py "$OUT"
 
 echo
-echo "Results of the 2D dam break:"
+echo "Results of the wedge water entry:"
 echo "  summary:        $ROOT/$OUT/summary.json"
-echo "  VTK (ParaView): $ROOT/$OUT/fluid.pvd (particles), $ROOT/$OUT/walls.pvd (surface elements)"
-echo "  plot:           $ROOT/$OUT/front.png"
+echo "  body history:   $ROOT/$OUT/body_wedge.csv"
+echo "  VTK (ParaView): $ROOT/$OUT/fluid.pvd (particles), $ROOT/$OUT/walls.pvd (tank and wedge"
+echo "                  surface elements with their pressure; field 'owner' tells them apart)"
+echo "  plot:           $ROOT/$OUT/wedge.png"

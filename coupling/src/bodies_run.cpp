@@ -10,6 +10,8 @@ namespace coupling {
 
 namespace {
 
+constexpr double kLightBodyRatio = 0.2;
+
 double angle_about_z_deg(const Quat& q) {
   return 2.0 * std::atan2(q.z(), q.w()) * 180.0 / std::numbers::pi;
 }
@@ -35,6 +37,17 @@ void BodiesRun::attach(sph_ale::Solver& solver) {
     system_->add(std::move(b));
   }
   system_->attach(solver.elements(), cfg.dx);
+  // light bodies: the explicit exchange is unstable below a density ratio of about 0.2
+  // (examples/added_mass/sweep.py, docs/bodies.md) unless the added mass is stabilised
+  if (!cfg.blocks.empty())
+    for (const RigidBody& b : system_->bodies()) {
+      const double ratio = b.mass() / (cfg.rho0 * b.shape().measure());
+      if (ratio < kLightBodyRatio && b.added_mass() <= 0.0)
+        std::fprintf(stderr,
+                     "warning: body '%s' has a density ratio %.3g to the fluid, below %.2g where the "
+                     "explicit coupling was measured unstable; set body.added_mass_coefficient = 1\n",
+                     b.name().c_str(), ratio, kLightBodyRatio);
+    }
   // fluid the bodies occupy at the start is removed (particle centres inside a body)
   sph_ale::Particles& P = solver.particles();
   const auto& bodies = system_->bodies();
