@@ -1,0 +1,79 @@
+"""Falling squares (paper 5.4; issue 3) at CI resolution: dx = 0.02 m (5 particles across
+the square), 2 s, with the example's scene (a 0.1 m square released 5 cm above a
+0.5 m x 0.5 m water column, tilted 10 deg, all three degrees of freedom free).
+
+Targets (issue 3): density 500 settles at the Archimedes draft within 2 % in its stable
+corner-down orientation (45 deg) within 3 deg; 1000 stays submerged and nearly at rest;
+2000 rests on the bed with the contact force (rho_s - rho_w) g V = 98.1 N/m within 2 %.
+What is met is asserted; what is missed is a strict xfail with the measured number (see
+docs/bodies.md for the causes: the fluid keeps a gap of about one dx from moving bodies,
+and no fluid stays under a face resting flat on the bed)."""
+import numpy as np
+import pytest
+
+from sph_post import squares
+from sph_post.bodies import read_body_csv
+
+SETS = ["numerics.dx=0.02", "numerics.t_end=2.0", "output.progress=false", "output.interval=0.05"]
+
+
+@pytest.fixture(scope="module")
+def runs(run_scene, repo_root, tmp_path_factory):
+    out = {}
+    for rho in (500, 1000, 2000):
+        d = tmp_path_factory.mktemp(f"square{rho}")
+        run_scene(repo_root / "examples/falling_squares/falling_square.toml", d,
+                  sets=SETS + [f"body.0.density={rho}"])
+        out[rho] = d
+    return out
+
+
+def last_second(d):
+    b = read_body_csv(d, "square")
+    m = b["t"] >= b["t"][-1] - 1.0
+    return b, m
+
+
+def test_light_square_turns_corner_down(runs):
+    b, m = last_second(runs[500])
+    tilt = np.abs(squares.tilt_deg(b["angle_deg"][m])).mean()
+    # the flat orientation is unstable for s = 0.5: it must leave it (> 30 deg) ...
+    assert tilt > 30.0, f"mean tilt {tilt:.1f} deg"
+
+
+@pytest.mark.xfail(strict=True, reason="measured at dx 0.0125: mean tilt 41-43 deg, not within 3 deg of 45")
+def test_light_square_tilt_within_3_deg(runs):
+    b, m = last_second(runs[500])
+    assert abs(np.abs(squares.tilt_deg(b["angle_deg"][m])).mean() - 45.0) < 3.0
+
+
+@pytest.mark.xfail(strict=True, reason="floats about 2 cm high: draft 25 % short of a sqrt(s) at dx 0.0125")
+def test_light_square_archimedes_draft_within_2_percent(runs):
+    b, m = last_second(runs[500])
+    level = 0.5 + 0.5 * 0.1 * 0.1 / 0.5  # still level plus the displaced area over the width
+    centre = b["y"][m].mean()
+    draft = level - (centre - 0.05 * np.sqrt(2.0))  # corner-down: apex half a diagonal below
+    assert draft == pytest.approx(squares.corner_down_draft(0.5), rel=0.02)
+
+
+@pytest.mark.xfail(strict=True, reason="the neutrally buoyant square floats at the surface (top above the water line)")
+def test_neutral_square_stays_submerged_nearly_at_rest(runs):
+    b, m = last_second(runs[1000])
+    top = b["y"][m] + 0.05 * np.sqrt(2.0)
+    assert top.max() < 0.51
+    assert np.hypot(b["vx"][m], b["vy"][m]).max() < 0.05
+
+
+def test_heavy_square_rests_on_the_bed(runs):
+    b, m = last_second(runs[2000])
+    assert np.hypot(b["vx"][m], b["vy"][m]).max() < 1e-2
+    lowest = b["y"][m] - 0.05 * (np.abs(np.cos(np.radians(b["angle_deg"][m]))) +
+                                 np.abs(np.sin(np.radians(b["angle_deg"][m]))))
+    assert np.abs(lowest).max() < 0.1 * 0.02  # touching the bed (within 0.1 dx)
+
+
+@pytest.mark.xfail(strict=True, reason="measured 642 N/m at dx 0.0125: no fluid under the face on the bed")
+def test_heavy_square_contact_force_balances_submerged_weight(runs):
+    b, m = last_second(runs[2000])
+    f = np.asarray(b["contact_fy"])[m].mean()
+    assert f == pytest.approx((2000 - 1000) * 9.81 * 0.01, rel=0.02)
