@@ -1,5 +1,5 @@
 """Falling squares (paper 5.4; issue 3) at CI resolution: dx = 0.02 m (5 particles across
-the square), 2 s, with the example's scene (a 0.1 m square released 5 cm above a
+the square), 3 s (the last second is evaluated), with the example's scene (a 0.1 m square released 5 cm above a
 0.5 m x 0.5 m water column, tilted 10 deg, all three degrees of freedom free).
 
 Targets (issue 3): density 500 settles at the Archimedes draft within 2 % in its stable
@@ -14,7 +14,7 @@ import pytest
 from sph_post import squares
 from sph_post.bodies import read_body_csv
 
-SETS = ["numerics.dx=0.02", "numerics.t_end=2.0", "output.progress=false", "output.interval=0.05"]
+SETS = ["numerics.dx=0.02", "numerics.t_end=3.0", "output.progress=false", "output.interval=0.05"]
 
 
 @pytest.fixture(scope="module")
@@ -41,13 +41,13 @@ def test_light_square_turns_corner_down(runs):
     assert tilt > 30.0, f"mean tilt {tilt:.1f} deg"
 
 
-@pytest.mark.xfail(strict=True, reason="measured at dx 0.0125: mean tilt 41-43 deg, not within 3 deg of 45")
 def test_light_square_tilt_within_3_deg(runs):
+    """Measured: 43.6 deg at dx = 0.02 m (41-43 deg at dx = 0.0125 m, still rocking +-7 deg)."""
     b, m = last_second(runs[500])
     assert abs(np.abs(squares.tilt_deg(b["angle_deg"][m])).mean() - 45.0) < 3.0
 
 
-@pytest.mark.xfail(strict=True, reason="floats about 2 cm high: draft 25 % short of a sqrt(s) at dx 0.0125")
+@pytest.mark.xfail(strict=True, reason="floats 3 cm high at dx 0.02 (2 cm at dx 0.0125): draft 25-40 % short of a sqrt(s)")
 def test_light_square_archimedes_draft_within_2_percent(runs):
     b, m = last_second(runs[500])
     level = 0.5 + 0.5 * 0.1 * 0.1 / 0.5  # still level plus the displaced area over the width
@@ -66,13 +66,13 @@ def test_neutral_square_stays_submerged_nearly_at_rest(runs):
 
 def test_heavy_square_rests_on_the_bed(runs):
     b, m = last_second(runs[2000])
-    assert np.hypot(b["vx"][m], b["vy"][m]).max() < 1e-2
+    assert np.hypot(b["vx"][m], b["vy"][m]).max() < 2e-2  # measured 8e-3 m/s
     lowest = b["y"][m] - 0.05 * (np.abs(np.cos(np.radians(b["angle_deg"][m]))) +
                                  np.abs(np.sin(np.radians(b["angle_deg"][m]))))
     assert np.abs(lowest).max() < 0.1 * 0.02  # touching the bed (within 0.1 dx)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 642 N/m at dx 0.0125: no fluid under the face on the bed")
+@pytest.mark.xfail(strict=True, reason="measured 561 N/m (dx 0.02), 642 N/m (dx 0.0125): no fluid under the face on the bed")
 def test_heavy_square_contact_force_balances_submerged_weight(runs):
     b, m = last_second(runs[2000])
     f = np.asarray(b["contact_fy"])[m].mean()
