@@ -54,3 +54,23 @@ def test_step_size_does_not_change_the_bounce(run_scene, repo_root, tmp_path):
     t_ref, _ = bounce_reference(H0, E, G, 5)
     for n in range(5):
         assert impacts[n] == pytest.approx(t_ref[n], abs=1e-6)
+
+
+def test_sphere_settles_on_the_plane(run_scene, repo_root, tmp_path):
+    """The resting-contact limit of the hard-sphere model: impacts slower than
+    v_r = sqrt(2 g 0.1 dx) = 0.099 m/s no longer bounce, and the sphere comes to rest on the
+    plane (analytic end of the bouncing: t_0 (1 + e)/(1 - e) = 2.87 s) with the mean contact
+    force equal to its weight and an overlap of the slop (1e-3 dx)."""
+    _, summary = run_scene(repo_root / "examples/bouncing_sphere/bouncing_sphere.toml", tmp_path,
+                           sets=["output.vtk=false", "numerics.t_end=4.0"])
+    impacts = read_contacts_csv(tmp_path)
+    assert all(r["approach_speed"] > math.sqrt(2 * G * 0.1 * DX) for r in impacts)
+    t_rest = math.sqrt(2 * H0 / G) * (1 + E) / (1 - E)
+    assert impacts[-1]["t_impact"] < t_rest
+    b = read_body_csv(tmp_path, "sphere")
+    rest = b["t"] > 3.5
+    assert abs(b["vz"][rest]).max() < 1e-9
+    assert abs(b["z"][rest] - R).max() <= 1e-3 * DX + 1e-12
+    body = summary["metrics"]["bodies"]["sphere"]
+    weight = body["mass_kg"] * G
+    assert body["contact_force_mean_last_fifth_N"][2] == pytest.approx(weight, rel=1e-6)
