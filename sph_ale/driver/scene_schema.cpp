@@ -141,9 +141,9 @@ const std::vector<KeySpec>& keys() {
        .description = "near walls, renormalise the pressure force so linear pressure fields "
                       "balance exactly (not exactly momentum-conservative near walls)",
        .set = [](Target& t, const Value& v) { t.cfg.wall_renormalisation = v.boolean; }},
-      {.path = "numerics.wall_min_pressure", .type = T::Number, .default_text = "0.0", .unit = "Pa",
-       .description = "lower bound of the wall pressure P* (walls push, do not pull; "
-                      "flow separates below it); -1e30 disables",
+      {.path = "numerics.wall_min_pressure", .type = T::Number, .default_text = "-1e30", .unit = "Pa",
+       .description = "lower bound of the wall pressure P* (walls do not pull below it); "
+                      "-1e30 = off",
        .set = [](Target& t, const Value& v) { t.cfg.wall_min_pressure = v.number; }},
       {.path = "numerics.max_dt", .type = T::Number, .default_text = "0", .unit = "s",
        .description = "upper bound of the time step, 0 = none; required in scenes without fluid", .min = 0.0,

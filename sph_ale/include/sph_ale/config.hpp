@@ -67,9 +67,9 @@ struct SimConfig {
   // size of the correction; false keeps the scheme exactly conservative.
   bool wall_renormalisation = true;
   // Lower bound of the partial-Riemann wall pressure P*: a wall pushes but does not pull
-  // fluid below this (gauge) pressure, so flow separates from walls and bodies (wedge
-  // knuckles, bodies leaving the water) instead of being held by suction.
-  double wall_min_pressure = 0.0;  // Pa
+  // fluid below this (gauge) pressure. Off by default: a floor at 0 Pa changed the wedge
+  // force by 2 % only and made the dam break at cfl = 3 blow up (tests/python/test_stability.py).
+  double wall_min_pressure = -1e30;  // Pa
   double max_dt = 0.0;      // s, upper bound of the step; 0 = none (needed without fluid)
   int threads = 0;          // OpenMP threads, 0 = default
 
