@@ -34,29 +34,28 @@ double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b, Vec3& close
 
 }  // namespace
 
+// Circle (2D) or sphere (3D): one contact point, the centre, with the radius.
+Shape round_shape(Shape::Kind kind, int dimension, double radius, double measure,
+                  double inertia_over_mr2);
+
 Shape Shape::circle(double radius) {
-  if (!(radius > 0.0)) throw std::invalid_argument("radius " + num(radius) + " must be > 0");
-  Shape s;
-  s.kind_ = Kind::Circle;
-  s.dimension_ = 2;
-  s.radius_ = radius;
-  s.points_ = {Vec3::Zero()};
-  s.measure_ = std::numbers::pi * radius * radius;
-  s.inertia_ = Mat3::Identity() * (s.measure_ * radius * radius / 2.0);
-  s.bounding_radius_ = radius;
-  s.min_extent_ = 2.0 * radius;
-  return s;
+  return round_shape(Kind::Circle, 2, radius, std::numbers::pi * radius * radius, 0.5);
 }
 
 Shape Shape::sphere(double radius) {
+  return round_shape(Kind::Sphere, 3, radius, 4.0 / 3.0 * std::numbers::pi * radius * radius * radius, 0.4);
+}
+
+Shape round_shape(Shape::Kind kind, int dimension, double radius, double measure,
+                  double inertia_over_mr2) {
   if (!(radius > 0.0)) throw std::invalid_argument("radius " + num(radius) + " must be > 0");
   Shape s;
-  s.kind_ = Kind::Sphere;
-  s.dimension_ = 3;
+  s.kind_ = kind;
+  s.dimension_ = dimension;
   s.radius_ = radius;
   s.points_ = {Vec3::Zero()};
-  s.measure_ = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
-  s.inertia_ = Mat3::Identity() * (0.4 * s.measure_ * radius * radius);
+  s.measure_ = measure;
+  s.inertia_ = Mat3::Identity() * (inertia_over_mr2 * measure * radius * radius);
   s.bounding_radius_ = radius;
   s.min_extent_ = 2.0 * radius;
   return s;

@@ -19,13 +19,12 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
 from sph_post import wedge  # noqa: E402
-from sph_post.bodies import read_body_csv  # noqa: E402
+from sph_post.bodies import read_body_csv, running_mean  # noqa: E402
 from sph_post.outputs import read_summary  # noqa: E402
 
 
 def smoothed(t, f, width=5e-4):
-    t, f = np.asarray(t, float), np.asarray(f, float)
-    return np.array([f[np.abs(t - x) <= 0.5 * width].mean() for x in t])
+    return running_mean(t, f, width)
 
 
 def analyse(out_dir):

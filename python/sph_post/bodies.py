@@ -50,6 +50,13 @@ def rebound_heights(t: np.ndarray, bottom: np.ndarray, impact_times) -> np.ndarr
     return np.array(out)
 
 
+def running_mean(t, f, width):
+    """Centred running mean of f(t) over a window of the given width (the acoustic ringing
+    of the weakly compressible fluid is averaged out before comparing forces)."""
+    t, f = np.asarray(t, float), np.asarray(f, float)
+    return np.array([f[np.abs(t - x) <= 0.5 * width].mean() for x in t])
+
+
 def l2_error(t_sim, f_sim, t_ref, f_ref) -> float:
     """Relative L2 error (paper eq. 13) of a simulated series against reference points:
     sqrt(sum (f_sim(t_k) - f_ref_k)^2 / sum f_ref_k^2), f_sim interpolated linearly at t_k."""

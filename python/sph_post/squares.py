@@ -7,10 +7,11 @@ the bed with the contact force (rho_s - rho_w) g a^2 per metre."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
-from .bodies import read_body_csv
+from .bodies import read_body_csv, running_mean
 from .outputs import read_summary, read_vtk
 
 RHO_W, G, SIDE = 1000.0, 9.81, 0.1
@@ -30,7 +31,7 @@ def water_level(out_dir, x_lo=0.02, x_hi=0.12) -> float:
     """Free-surface height from the last particle frame: the highest particle in a strip
     away from the body, plus dx/2 (particles sit half a spacing below the surface)."""
     s = read_summary(out_dir)
-    frames = sorted(p for p in __import__("pathlib").Path(out_dir).glob("fluid_*.vtu"))
+    frames = sorted(Path(out_dir).glob("fluid_*.vtu"))
     X = read_vtk(frames[-1])["points"]
     strip = (X[:, 0] > x_lo) & (X[:, 0] < x_hi)
     return float(X[strip, 1].max() + 0.5 * s["dx"])
@@ -38,9 +39,7 @@ def water_level(out_dir, x_lo=0.02, x_hi=0.12) -> float:
 
 def smoothed_contact_force(b, width=0.1):
     t = np.asarray(b["t"], float)
-    f = np.asarray(b["contact_fy"], float)
-    out = np.array([f[np.abs(t - x) <= 0.5 * width].mean() for x in t])
-    return t, out
+    return t, running_mean(t, b["contact_fy"], width)
 
 
 def equilibrium(out_dir) -> dict:

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from sph_post import wedge
-from sph_post.bodies import read_body_csv
+from sph_post.bodies import read_body_csv, running_mean
 
 
 @pytest.fixture(scope="module")
@@ -20,7 +20,7 @@ def drop(run_scene, repo_root, tmp_path_factory):
                            sets=["output.vtk=false", "output.progress=false"])
     b = read_body_csv(out, "wedge")
     t = np.asarray(b["t"])
-    f = np.array([b["fluid_fy"][np.abs(t - x) <= 2.5e-4].mean() for x in t])  # 0.5 ms mean
+    f = running_mean(t, b["fluid_fy"], 5e-4)  # 0.5 ms mean
     return summary, t, f, -np.asarray(b["vy"]), np.asarray(b["x"])
 
 

@@ -69,6 +69,7 @@ class Shape {
   std::pair<double, Vec3> signed_distance(const Vec3& p) const;
 
  private:
+  friend Shape round_shape(Kind, int, double, double, double);
   Kind kind_ = Kind::Circle;
   int dimension_ = 2;
   double radius_ = 0.0;        // circle, sphere
