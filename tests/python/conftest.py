@@ -8,7 +8,10 @@ sph_ale_exe  build/bin/sph-ale; the test fails (never skips) when it is missing
 run_scene    run_scene(scene_path, out_dir, sets=[...], check=True, timeout=None)
              -> (completed_process, summary dict or None); runs
              ``sph-ale run SCENE --out DIR --set k=v ...``
+liggghts_exe build/bin/liggghts-sph (the project's LIGGGHTS launcher); the environment
+             variable LIGGGHTS_EXE overrides it (e.g. /usr/bin/liggghts for a peer run)
 """
+import os
 import sys
 from pathlib import Path
 
@@ -44,3 +47,13 @@ def run_scene(sph_ale_exe):
                                 timeout=timeout, extra_args=extra_args)
 
     return _run
+
+
+@pytest.fixture(scope="session")
+def liggghts_exe(repo_root) -> Path:
+    override = os.environ.get("LIGGGHTS_EXE")
+    exe = Path(override) if override else repo_root / "build" / "bin" / "liggghts-sph"
+    if not (exe.is_file() and exe.stat().st_mode & 0o111):
+        pytest.fail(f"LIGGGHTS launcher not built: {exe} is missing; run `bash scripts/setup.sh` first",
+                    pytrace=False)
+    return exe
