@@ -15,8 +15,8 @@ Runs (each in its own folder under DIR, default out/bouncing_sphere_soft):
 Rebound heights n = 1..10 from the apexes of each flight (bottom + vz^2/2g at the sign
 change of vz), against e^(2n) h0 and against the continuous spring-dashpot with gravity
 during contact (sph_post.soft_bounce.spring_dashpot_heights). Wall times: the process
-(start-up included; with --run the least of --repeat runs) and the time-stepping loop the
-solver reports (sph-ale summary.json wall_s; LIGGGHTS "Loop time"). Writes the PNG
+(start-up included) and the time-stepping loop the solver reports (sph-ale summary.json
+wall_s; LIGGGHTS "Loop time"), each the least of --repeat runs (DIR/<case>/timing.json). Writes the PNG
 (default docs/bounce_soft_vs_hard.png) and DIR/compare.json.
 """
 from __future__ import annotations
@@ -57,32 +57,44 @@ def default_liggghts() -> str:
     return os.environ.get("LIGGGHTS_EXE") or shutil.which("liggghts") or "liggghts"
 
 
+def _record(d: Path, process: list, loop: list) -> None:
+    (d / "timing.json").write_text(json.dumps({"process_s": min(process), "loop_s": min(loop),
+                                               "repeats": len(process)}))
+
+
 def run_all(out: Path, liggghts: str, sph_ale: Path, repeat: int) -> None:
     for name, dx in HARD.items():
         d = out / name
-        best = math.inf
+        process, loop = [], []
         for _ in range(repeat):
             t0 = time.perf_counter()
-            runner.run_scene(SCENE, d, exe=sph_ale,
-                             sets=["output.vtk=false", "output.progress=false",
-                                   f"numerics.dx={dx}", "numerics.threads=1",
-                                   f"numerics.t_end={T_END}"])
-            best = min(best, time.perf_counter() - t0)
-        (d / "process_wall_s.txt").write_text(f"{best:.6f}\n")
-        print(f"ran {name}: {best:.3f} s", flush=True)
+            _, s = runner.run_scene(SCENE, d, exe=sph_ale,
+                                    sets=["output.vtk=false", "output.progress=false",
+                                          f"numerics.dx={dx}", "numerics.threads=1",
+                                          f"numerics.t_end={T_END}"])
+            process.append(time.perf_counter() - t0)
+            loop.append(s["wall_s"])
+        _record(d, process, loop)
+        print(f"ran {name}: {min(process):.3f} s", flush=True)
     for name, tc in SOFT.items():
         d = out / name
-        best = math.inf
+        process, loop = [], []
         for _ in range(repeat):
-            best = min(best, sb.run_liggghts(liggghts, d, {"tc": tc, "steps_per_tc": STEPS_PER_TC,
-                                                           "tend": T_END}))
-        (d / "process_wall_s.txt").write_text(f"{best:.6f}\n")
-        print(f"ran {name} with {liggghts}: {best:.3f} s", flush=True)
+            process.append(sb.run_liggghts(liggghts, d, {"tc": tc, "steps_per_tc": STEPS_PER_TC,
+                                                         "tend": T_END}))
+            loop.append(sb.read_liggghts_log(d / "log.liggghts")["loop_s"])
+        _record(d, process, loop)
+        print(f"ran {name} with {liggghts}: {min(process):.3f} s", flush=True)
 
 
-def _process_wall(d: Path):
-    p = d / "process_wall_s.txt"
-    return float(p.read_text()) if p.exists() else None
+def _timing(d: Path, loop_s: float) -> tuple[float, float | None]:
+    """(loop_s, process_s): the least of the --run repeats when timing.json is there, else
+    the solver's timer of the run on disk and no process time."""
+    p = d / "timing.json"
+    if p.exists():
+        t = json.loads(p.read_text())
+        return t["loop_s"], t["process_s"]
+    return loop_s, None
 
 
 def analyse(out: Path) -> dict:
@@ -95,8 +107,8 @@ def analyse(out: Path) -> dict:
         s = json.loads((d / "summary.json").read_text())
         res["runs"][name] = {
             "model": "hard", "dx_m": dx, "surface_elements": s.get("surface_elements"),
-            "steps": s["steps"], "dt_s": s["dt_max_s"], "loop_s": s["wall_s"],
-            "process_s": _process_wall(d), "heights_m": h.tolist(),
+            "steps": s["steps"], "dt_s": s["dt_max_s"],
+            **dict(zip(("loop_s", "process_s"), _timing(d, s["wall_s"]))), "heights_m": h.tolist(),
             "rel_error": (h / ref[: len(h)] - 1.0).tolist()}
     for name, tc in SOFT.items():
         d = out / name
@@ -108,8 +120,8 @@ def analyse(out: Path) -> dict:
         ps = np.r_[H0, pred[: len(h)]]
         res["runs"][name] = {
             "model": "soft", "tc_s": log["tc_s"], "dt_s": log["dt_s"], "kn_N_m": log["kn_N_m"],
-            "youngs_modulus_Pa": log["Y_Pa"], "steps": log["steps"], "loop_s": log["loop_s"],
-            "process_s": _process_wall(d), "heights_m": h.tolist(),
+            "youngs_modulus_Pa": log["Y_Pa"], "steps": log["steps"],
+            **dict(zip(("loop_s", "process_s"), _timing(d, log["loop_s"]))), "heights_m": h.tolist(),
             "rel_error": (h / ref[: len(h)] - 1.0).tolist(),
             "predicted_heights_m": pred.tolist(),
             "predicted_rel_error": (pred / ref - 1.0).tolist(),
@@ -217,7 +229,7 @@ def main(argv=None) -> int:
                  f" per-impact e vs predicted {100 * min(r['restitution_rel_to_predicted']):+.3f}%"
                  f" .. {100 * max(r['restitution_rel_to_predicted']):+.3f}%") if r["model"] == "soft" else ""
         proc = f"{r['process_s']:.3f}" if r["process_s"] is not None else "n/a"
-        print(f"{k}: max |error| {100 * max(abs(v) for v in r['rel_error']):.4f}% over n=1..{len(r['rel_error'])},"
+        print(f"{k}: max |error| {max(abs(v) for v in r['rel_error']):.2e} (relative) over n=1..{len(r['rel_error'])},"
               f" steps {r['steps']}, loop {r['loop_s']:.3f} s, process {proc} s{extra}")
     print(f"wrote {a.png} and {out / 'compare.json'}")
     return 0

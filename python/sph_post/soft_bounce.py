@@ -32,7 +32,10 @@ def run_liggghts(exe, out_dir, variables: dict, input_file=IN_BOUNCE, timeout=No
     time in seconds; raises RuntimeError with the log tail when LIGGGHTS fails."""
     out = Path(out_dir).resolve()
     out.mkdir(parents=True, exist_ok=True)
-    cmd = [str(exe), "-in", str(Path(input_file).resolve()), "-var", "out", str(out)]
+    exe = str(exe)
+    if "/" in exe:  # a path relative to the caller's directory, not to OUT
+        exe = str(Path(exe).resolve())
+    cmd = [exe, "-in", str(Path(input_file).resolve()), "-var", "out", str(out)]
     for k, v in variables.items():
         cmd += ["-var", str(k), str(v)]
     cmd += ["-log", str(out / "log.liggghts"), "-screen", "none"]
@@ -44,7 +47,6 @@ def run_liggghts(exe, out_dir, variables: dict, input_file=IN_BOUNCE, timeout=No
     if cp.returncode != 0 or "ERROR" in text or not (out / "bounce.csv").exists():
         tail = "\n".join((text + cp.stdout + cp.stderr).strip().splitlines()[-30:])
         raise RuntimeError(f"{' '.join(cmd)}\nexited with {cp.returncode}:\n{tail}")
-    (out / "process_wall_s.txt").write_text(f"{wall:.6f}\n")
     return wall
 
 
