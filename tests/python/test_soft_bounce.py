@@ -18,7 +18,7 @@ Tolerance, from the physics of the contact model and its time step:
   A velocity-Verlet model of the same force law, scanned over 101 phases and 30 impact speeds
   0.3..3.2 m/s, gives at most 0.91 %.
 - Rebound n compounds n impacts: |h_n / (e^(2n) h0) - 1| <= |h_pred,n / (e^(2n) h0) - 1|
-  + (1 + delta_e)^(2n) - 1 = 2.1, 4.1, 6.3 % for n = 1..3.
+  + (1 + delta_e)^(2n) - 1 = 2.1, 4.2, 6.3 % for n = 1..3 (t_c = 1e-3 s; 2.0, 4.0, 6.1 % at 1e-4 s).
 Measured (t_c = 1e-3 s / 1e-4 s): heights -0.29/-0.29, -0.61/-0.58, +0.90/-0.85 %; per-impact
 restitution against e_eff -0.15 .. +0.81 % (the bimodal one-step effect: -0.14 % or +0.80 %).
 """
