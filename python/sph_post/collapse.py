@@ -358,5 +358,87 @@ def normalised(r_inf: float, h_inf: float, r0: float) -> dict[str, float]:
     return {"runout": (r_inf - r0) / r0, "height": h_inf / r0}
 
 
+# ---------------------------------------------------------------- running and summary
+
+V_REST = 1.0e-3
+"""Rest criterion: the pile is at rest when its kinetic energy (translation + rotation)
+is below 0.5 M V_REST^2 (M the total disk mass), i.e. an rms disk speed of 1 mm/s."""
+
+
+def rest_threshold(total_mass: float, v_rest: float = V_REST) -> float:
+    """Kinetic-energy threshold (J per metre depth) of the rest criterion."""
+    return 0.5 * total_mass * v_rest ** 2
+
+
+def run_liggghts(exe, input_file, out_dir, variables: dict | None = None,
+                 timeout: float | None = None, extra_args=()):
+    """Run ``exe -in input_file -var out OUT -var k v ... -log OUT/log.liggghts
+    -screen OUT/screen.txt`` with cwd = OUT (created). Returns the CompletedProcess;
+    raises RuntimeError with the tail of the log when the return code is not 0."""
+    import subprocess
+
+    out = Path(out_dir).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    cmd = [str(exe), "-in", str(Path(input_file).resolve()), "-var", "out", str(out)]
+    for k, v in (variables or {}).items():
+        cmd += ["-var", str(k), str(v)]
+    cmd += ["-log", str(out / "log.liggghts"), "-screen", str(out / "screen.txt")]
+    cmd += list(extra_args)
+    proc = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=timeout)
+    if proc.returncode != 0:
+        tail = ""
+        for name in ("screen.txt", "log.liggghts"):
+            f = out / name
+            if f.is_file():
+                tail += f"--- {name}\n" + "\n".join(f.read_text(errors="replace").splitlines()[-15:])
+        raise RuntimeError(f"{' '.join(cmd)} failed (rc {proc.returncode})\n{tail}\n"
+                           f"{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
+    return proc
+
+
+def summary(run_dir: str | Path, t_avg: float = 1.0) -> dict:
+    """All measured numbers of a finished run: set-up, time to rest, the bed load over
+    the last ``t_avg`` seconds against the weight, the deposit of the last snapshot
+    (run-out, height, pile size), its normalised values and the scaling-law bands."""
+    run_dir = Path(run_dir)
+    setup = read_setup(run_dir)
+    ser = read_series(run_dir)
+    files = dump_files(run_dir)
+    if not files:
+        raise FileNotFoundError(f"{run_dir}/dump: no snapshots")
+    last = read_dump(files[-1])
+    mass = float(np.sum(last["mass"]))
+    thr = rest_threshold(mass)
+    ke_tot = ser["ke"] + ser["kerot"]
+    t_end = float(ser["t"][-1])
+    dep = deposit(last)
+    r0 = float(setup.get("r0", 1.25))
+    h0 = float(setup.get("h0", 2.5))
+    a = h0 / r0
+    norm = normalised(dep["r_inf"], dep["h_inf"], r0)
+    laws = scaling_law_band(a)
+    loops = setup.get("loop_time_s", [])
+    steps = setup.get("loop_steps", [])
+    return {
+        "setup": {k: v for k, v in setup.items() if k not in ("loop_time_s", "loop_steps")},
+        "aspect_ratio": a,
+        "t_end": t_end,
+        "steps": int(sum(steps)),
+        "loop_time_s": float(sum(loops)),
+        "ke_threshold": thr,
+        "ke_final": float(ke_tot[-1]),
+        "ke_pile_final": pile_kinetic_energy(last),
+        "time_to_rest": time_to_rest(ser["t"], ke_tot, thr),
+        "plate": plate_force_at_rest(ser, t_end - t_avg),
+        "deposit": dep,
+        "snapshot_step": int(last["step"]),
+        "normalised": norm,
+        "band_runout": laws["(L_inf-L0)/L0"]["band"],
+        "band_height": laws["H_inf/L0"]["band"],
+        "laws": laws,
+        "paper": PAPER,
+    }
+
+
 PAPER = {"r_inf": 4.3, "h_inf": 0.93, "r_inf_reference": 4.8, "h_inf_reference": 0.93}
 """Paper case 5.2: its run-out and height, and the reference values it compares with (m)."""
