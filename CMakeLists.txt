@@ -28,6 +28,7 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(sph_ale)
 add_subdirectory(coupling)
+add_subdirectory(liggghts_fix)
 
 enable_testing()
 add_subdirectory(tests/unit)

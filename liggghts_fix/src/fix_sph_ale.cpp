@@ -1,0 +1,387 @@
+#include "fix_sph_ale.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_gravity.h"
+#include "fix_mesh_surface.h"
+#include "modify.h"
+#include "scene.hpp"
+#include "sph_ale/wall_geometry.hpp"
+#include "tri_mesh.h"
+#include "update.h"
+
+namespace liggghts_sph {
+
+using namespace LAMMPS_NS;
+using coupling::Kinematics;
+using sph_ale::Vec3;
+
+namespace {
+
+std::string vec_toml(const Vec3& v, int dim) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "[";
+  for (int d = 0; d < dim; ++d) s << (d ? "," : "") << v[d];
+  s << "]";
+  return s.str();
+}
+
+std::vector<std::string> words(int narg, char** arg) {
+  std::vector<std::string> w;
+  for (int i = 3; i < narg; ++i) w.emplace_back(arg[i]);
+  return w;
+}
+
+}  // namespace
+
+FixSphAle::FixSphAle(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
+  try {
+    settings_ = parse_fix_arguments(words(narg, arg));
+  } catch (const std::exception& e) {
+    error->all(FLERR, e.what());
+  }
+  if (comm->nprocs > 1)
+    error->all(FLERR, "fix sph/ale: runs on one MPI rank so far (the fluid's domain "
+                      "decomposition is not implemented); run without mpirun or with -np 1");
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "fix sph/ale: needs an atom style with radius, rmass, omega and torque "
+                      "(atom_style granular or sphere)");
+  dim_ = domain->dimension;
+}
+
+FixSphAle::~FixSphAle() = default;
+
+int FixSphAle::setmask() { return FixConst::POST_FORCE; }
+
+void FixSphAle::fail(const std::string& message) {
+  error->all(FLERR, message.c_str());
+  std::exit(1);  // error->all does not return; it is not declared [[noreturn]]
+}
+
+double FixSphAle::dem_time() const { return update->get_cur_time(); }
+
+void FixSphAle::init() {
+  for (const MeshWallArg& w : settings_.walls) {
+    Fix* f = modify->find_fix_id(w.mesh_id.c_str());
+    if (!f) fail("fix sph/ale: wall '" + w.mesh_id + "': no fix with this ID");
+    if (!dynamic_cast<FixMeshSurface*>(f))
+      fail("fix sph/ale: wall '" + w.mesh_id + "' is a fix " + f->style + ", not a fix mesh/surface");
+  }
+}
+
+// The scene configuration: the fix's keywords as overrides of the scene file (or of an
+// empty scene), plus what LIGGGHTS decides: dimension, the box as the domain, gravity.
+sph_ale::SimConfig FixSphAle::fluid_config() {
+  Vec3 g = Vec3::Zero();
+  bool have_gravity = false;
+  for (int i = 0; i < modify->nfix; ++i)
+    if (std::strcmp(modify->fix[i]->style, "gravity") == 0) {
+      double a[3];
+      static_cast<FixGravity*>(modify->fix[i])->get_gravity(a);
+      g += Vec3(a[0], a[1], a[2]);
+      have_gravity = true;
+    }
+  if (!have_gravity && comm->me == 0 && screen)
+    std::fprintf(screen, "fix sph/ale: warning: no fix gravity, the fluid has no gravity\n");
+
+  std::vector<std::string> base = {
+      "dimension=" + std::to_string(dim_),
+      "domain.min=" + vec_toml(Vec3(domain->boxlo[0], domain->boxlo[1], domain->boxlo[2]), dim_),
+      "domain.max=" + vec_toml(Vec3(domain->boxhi[0], domain->boxhi[1], domain->boxhi[2]), dim_),
+      "fluid.gravity=" + vec_toml(g, dim_),
+      "output.progress=false",
+  };
+  base.insert(base.end(), settings_.overrides.begin(), settings_.overrides.end());
+  auto parse = [&](const std::vector<std::string>& ov) {
+    return settings_.scene_file.empty()
+               ? sph_ale::scene::parse_scene_string("", ov, ".", "fix sph/ale")
+               : sph_ale::scene::load_scene(settings_.scene_file, ov);
+  };
+  // blocks given as keywords come after the scene file's own
+  std::size_t first_block = 0;
+  if (!settings_.blocks.empty() && !settings_.scene_file.empty()) {
+    try {
+      first_block = parse(base).blocks.size();
+    } catch (const std::exception&) {
+      first_block = 0;  // e.g. a scene without fluid: the keywords bring it
+    }
+  }
+  std::vector<std::string> ov = base;
+  for (std::size_t k = 0; k < settings_.blocks.size(); ++k) {
+    const auto& b = settings_.blocks[k];
+    const std::string p = "fluid_block." + std::to_string(first_block + k);
+    ov.push_back(p + ".min=" + vec_toml(Vec3(b[0], b[2], b[4]), dim_));
+    ov.push_back(p + ".max=" + vec_toml(Vec3(b[1], b[3], b[5]), dim_));
+  }
+  if (settings_.scene_file.empty() && settings_.blocks.empty())
+    fail("fix sph/ale: no fluid: give 'block xlo xhi ylo yhi zlo zhi' or a 'scene' file with [[fluid_block]]");
+  sph_ale::scene::Scene scene;
+  try {
+    scene = parse(ov);
+  } catch (const std::exception& e) {
+    fail(std::string("fix sph/ale: ") + e.what());
+  }
+  if (!scene.bodies.bodies.empty())
+    fail("fix sph/ale: the scene has [[body]] entries; with LIGGGHTS the bodies are the atoms of "
+         "the fix's group");
+  sph_ale::SimConfig cfg = scene;
+  cfg.out_dir = settings_.out_dir;
+  cfg.progress = false;
+  return cfg;
+}
+
+void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
+  for (const MeshWallArg& w : settings_.walls) {
+    auto* fm = static_cast<FixMeshSurface*>(modify->find_fix_id(w.mesh_id.c_str()));
+    TriMesh* mesh = fm->triMesh();
+    if (mesh->isMoving())
+      fail("fix sph/ale: wall '" + w.mesh_id + "' moves (fix move/mesh); moving mesh walls are "
+           "not supported yet");
+    sph_ale::TriangleMesh tri;
+    const int n = mesh->sizeLocal();
+    for (int i = 0; i < n; ++i) {
+      std::array<Vec3, 3> t;
+      for (int j = 0; j < 3; ++j) {
+        double p[3];
+        mesh->node(i, j, p);
+        t[j] = Vec3(p[0], p[1], p[2]);
+      }
+      if (w.flip) std::swap(t[1], t[2]);
+      tri.triangles.push_back(t);
+    }
+    if (dim_ != 3) fail("fix sph/ale: wall '" + w.mesh_id + "': mesh walls need dimension 3");
+    const int owner = elements.add_owner(w.mesh_id);
+    sph_ale::add_triangle_mesh(elements, owner, tri, false, config_.dx, Vec3::Zero());
+  }
+}
+
+std::vector<Kinematics> FixSphAle::sync_bodies() {
+  const int nlocal = atom->nlocal;
+  double** x = atom->x;
+  double** v = atom->v;
+  double** omega = atom->omega;
+  std::vector<char> seen(bodies_.size(), 0);
+  std::vector<Kinematics> now(bodies_.size());
+  for (std::size_t k = 0; k < bodies_.size(); ++k) now[k] = bodies_.kinematics(k);
+  std::vector<std::size_t> added;
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    Kinematics k;
+    k.x = Vec3(x[i][0], x[i][1], dim_ == 3 ? x[i][2] : 0.0);
+    k.v = Vec3(v[i][0], v[i][1], dim_ == 3 ? v[i][2] : 0.0);
+    k.omega = dim_ == 3 ? Vec3(omega[i][0], omega[i][1], omega[i][2]) : Vec3(0, 0, omega[i][2]);
+    const long long tag = atom->tag[i];
+    auto it = body_of_tag_.find(tag);
+    if (it == body_of_tag_.end()) {
+      const double r = atom->radius[i];
+      if (2.0 * r < 2.0 * config_.dx) {
+        std::ostringstream m;
+        m << "fix sph/ale: atom " << tag << " has diameter " << 2 * r << " m, less than 2 dx = "
+          << 2 * config_.dx << " m: too small for the fluid to resolve (refine dx)";
+        fail(m.str());
+      }
+      const coupling::Shape shape = dim_ == 3 ? coupling::Shape::sphere(r) : coupling::Shape::circle(r);
+      const std::size_t b = bodies_.add(solver_->elements(), "atom" + std::to_string(tag), shape, config_.dx, k);
+      body_of_tag_[tag] = b;
+      tag_of_body_.push_back(tag);
+      seen.push_back(1);
+      now.push_back(k);
+      loads_.push_back({});
+      added.push_back(b);
+    } else {
+      seen[it->second] = 1;
+      now[it->second] = k;
+    }
+  }
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    if (!seen[b] && bodies_.active(b)) bodies_.deactivate(b, solver_->elements());
+  if (!added.empty()) {
+    // fluid particles whose centre is inside a new body leave the fluid
+    sph_ale::Particles& P = solver_->particles();
+    removed_inside_bodies_ += P.remove_unless([&](std::size_t i) {
+      for (std::size_t b : added) {
+        const Vec3 c = bodies_.kinematics(b).x;
+        if ((P.x[i] - c).norm() < bodies_.shape(b).bounding_radius()) return false;
+      }
+      return true;
+    });
+  }
+  return now;
+}
+
+void FixSphAle::build_fluid() {
+  config_ = fluid_config();
+  try {
+    solver_ = std::make_unique<sph_ale::Solver>(config_);
+  } catch (const std::exception& e) {
+    fail(std::string("fix sph/ale: ") + e.what());
+  }
+  add_mesh_walls(solver_->elements());
+  const std::vector<Kinematics> now = sync_bodies();
+  const double t = dem_time();
+  solver_->evaluate(&bodies_);
+  for (std::size_t k = 0; k < bodies_.size(); ++k) loads_[k] = {};
+  namespace fs = std::filesystem;
+  fs::create_directories(config_.out_dir);
+  fs::remove(config_.out_dir + "/summary.json");
+  fluid_pvd_ = std::make_unique<sph_ale::PvdSeries>(config_.out_dir, "fluid", "vtu");
+  walls_pvd_ = std::make_unique<sph_ale::PvdSeries>(config_.out_dir, "walls", "vtp");
+  next_frame_time_ = t;
+  (void)now;
+  if (comm->me == 0 && screen)
+    std::fprintf(screen,
+                 "fix sph/ale: %zu fluid particles (dx %g m, c0 %g m/s, gravity %g %g %g m/s^2), %zu surface elements, "
+                 "%zu bodies (%zu fluid particles inside them removed), coupling every %ld steps, "
+                 "output in %s\n",
+                 solver_->particles().size(), config_.dx, solver_->eos().c0, config_.gravity[0],
+                 config_.gravity[1], config_.gravity[2], solver_->elements().size(),
+                 bodies_.size(), removed_inside_bodies_, settings_.every, config_.out_dir.c_str());
+}
+
+void FixSphAle::setup(int) {
+  run_start_ = std::chrono::steady_clock::now();
+  if (!solver_) {
+    build_fluid();
+    write_frame();
+  }
+  add_loads();
+}
+
+// Advances the fluid from its time to the DEM time with the bodies moving from where the
+// fluid last saw them to where LIGGGHTS has them now.
+void FixSphAle::couple() {
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::vector<Kinematics> end = sync_bodies();
+  const double t0 = solver_->time(), t1 = dem_time();
+  if (t1 <= t0) return;
+  bodies_.begin_interval(t0, t1, end, solver_->elements());
+  const double eps = 1e-12 * std::max(1.0, t1);
+  while (solver_->time() < t1 - eps) {
+    solver_->step(0.0, t1 - solver_->time(), &bodies_);
+    if (auto bad = solver_->check_state()) {
+      solver_->restore_step_start(&bodies_);
+      sph_ale::write_particles_vtu(config_.out_dir + "/blowup_last_good.vtu", solver_->particles());
+      write_summary();
+      fail("fix sph/ale: fluid " + bad->message + " (LIGGGHTS step " +
+           std::to_string(update->ntimestep) + "); last good state in " + config_.out_dir +
+           "/blowup_last_good.vtu");
+    }
+  }
+  for (std::size_t k = 0; k < bodies_.size(); ++k) loads_[k] = bodies_.mean_load(k);
+  ++couplings_;
+  fluid_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+}
+
+void FixSphAle::add_loads() {
+  double** f = atom->f;
+  double** torque = atom->torque;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    auto it = body_of_tag_.find(atom->tag[i]);
+    if (it == body_of_tag_.end()) continue;  // inserted since the last coupling
+    const coupling::BodyLoad& l = loads_[it->second];
+    for (int d = 0; d < dim_; ++d) f[i][d] += l.force[d];
+    if (dim_ == 3)
+      for (int d = 0; d < 3; ++d) torque[i][d] += l.torque[d];
+    else
+      torque[i][2] += l.torque[2];
+  }
+}
+
+void FixSphAle::post_force(int) {
+  if (update->ntimestep % settings_.every == 0) couple();
+  add_loads();
+  const bool frame = settings_.output_every > 0
+                         ? update->ntimestep % settings_.output_every == 0
+                         : solver_->time() >= next_frame_time_ - 1e-12;
+  if (frame) write_frame();
+}
+
+void FixSphAle::write_frame() {
+  const std::string dir = config_.out_dir;
+  if (config_.write_vtk) {
+    sph_ale::write_particles_vtu(dir + "/" + fluid_pvd_->next_frame(solver_->time()), solver_->particles());
+    fluid_pvd_->finish_frame();
+    sph_ale::write_elements_vtp(dir + "/" + walls_pvd_->next_frame(solver_->time()), solver_->elements());
+    walls_pvd_->finish_frame();
+  }
+  while (next_frame_time_ <= solver_->time() + 1e-12) next_frame_time_ += config_.output_interval;
+}
+
+void FixSphAle::post_run() {
+  run_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start_).count();
+  write_summary();
+}
+
+void FixSphAle::write_summary() const {
+  if (!solver_) return;
+  const sph_ale::FluidTotals tot = solver_->totals();
+  nlohmann::json bodies = nlohmann::json::array();
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    const Kinematics& kin = bodies_.kinematics(k);
+    nlohmann::json pos = nlohmann::json::array(), force = nlohmann::json::array();
+    for (int d = 0; d < dim_; ++d) {
+      pos.push_back(kin.x[d]);
+      force.push_back(loads_[k].force[d]);
+    }
+    bodies.push_back({{"tag", tag_of_body_[k]}, {"active", bodies_.active(k)},
+                      {"position_m", pos}, {"fluid_force_N", force}});
+  }
+  nlohmann::json walls = nlohmann::json::object();
+  const auto forces = solver_->elements().owner_forces();
+  for (std::size_t k = 0; k < forces.size(); ++k) {
+    nlohmann::json fj = nlohmann::json::array();
+    for (int d = 0; d < dim_; ++d) fj.push_back(forces[k][d]);
+    walls[solver_->elements().owner_names[k]] = {{"force_N", fj}};
+  }
+  const double psteps = double(solver_->particles().size()) * double(solver_->steps());
+  nlohmann::json summary = {
+      {"scene", settings_.scene_file.empty() ? "fix sph/ale" : settings_.scene_file},
+      {"driver", "liggghts fix sph/ale"},
+      {"dimension", dim_},
+      {"dx", config_.dx},
+      {"c0", solver_->eos().c0},
+      {"cfl", config_.cfl},
+      {"order", config_.order},
+      {"particles", solver_->particles().size()},
+      {"surface_elements", solver_->elements().size()},
+      {"steps", solver_->steps()},
+      {"dem_steps", update->ntimestep},
+      {"couplings", couplings_},
+      {"coupling_every", settings_.every},
+      {"simulated_time_s", solver_->time()},
+      {"wall_s", run_wall_s_},
+      {"fluid_wall_s", fluid_wall_s_},
+      {"fix_share_of_wall_time", run_wall_s_ > 0 ? fluid_wall_s_ / run_wall_s_ : 0.0},
+      {"particle_steps_per_s", fluid_wall_s_ > 0 ? psteps / fluid_wall_s_ : 0.0},
+      {"metrics",
+       {{"kinetic_energy_J", tot.kinetic_energy},
+        {"max_speed_m_s", tot.max_speed},
+        {"max_speed_seen_m_s", solver_->max_speed_seen()},
+        {"fluid_mass", tot.mass},
+        {"fluid_particles_removed_inside_bodies", removed_inside_bodies_},
+        {"wall_penetrations", solver_->wall_penetrations()},
+        {"walls", walls},
+        {"bodies", bodies}}},
+  };
+  const std::string path = config_.out_dir + "/summary.json";
+  {
+    std::ofstream out(path + ".tmp");
+    out << summary.dump(2) << "\n";
+  }
+  std::filesystem::rename(path + ".tmp", path);
+}
+
+}  // namespace liggghts_sph
