@@ -59,6 +59,12 @@ FixSphAle::FixSphAle(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
     error->all(FLERR, "fix sph/ale: needs an atom style with radius, rmass, omega and torque "
                       "(atom_style granular or sphere)");
   dim_ = domain->dimension;
+  // created now, so that later commands of the script (fix print, dumps) may write there
+  std::error_code ec;
+  std::filesystem::create_directories(settings_.out_dir, ec);
+  if (ec)
+    error->all(FLERR, ("fix sph/ale: keyword 'out': cannot create directory '" + settings_.out_dir +
+                       "': " + ec.message()).c_str());
 }
 
 FixSphAle::~FixSphAle() = default;
@@ -208,12 +214,15 @@ std::vector<Kinematics> FixSphAle::sync_bodies() {
   for (std::size_t b = 0; b < bodies_.size(); ++b)
     if (!seen[b] && bodies_.active(b)) bodies_.deactivate(b, solver_->elements());
   if (!added.empty()) {
-    // fluid particles whose centre is inside a new body leave the fluid
+    // fluid particles closer than dx/2 to a new body leave the fluid (the lattice keeps
+    // dx/2 from walls; a particle nearer than that is hit by the body before its pressure
+    // can push it away, and tunnels: tests/unit/test_prescribed_bodies.cpp)
     sph_ale::Particles& P = solver_->particles();
+    const double margin = 0.5 * config_.dx;
     removed_inside_bodies_ += P.remove_unless([&](std::size_t i) {
       for (std::size_t b : added) {
         const Vec3 c = bodies_.kinematics(b).x;
-        if ((P.x[i] - c).norm() < bodies_.shape(b).bounding_radius()) return false;
+        if ((P.x[i] - c).norm() < bodies_.shape(b).bounding_radius() + margin) return false;
       }
       return true;
     });

@@ -1,0 +1,100 @@
+// Bodies moved by another code (coupling/prescribed_bodies.hpp, used by the LIGGGHTS fix):
+// the body follows the prescribed path, and the load handed back, mean force times the
+// interval, is exactly the momentum the fluid lost to the body (closed tank of still water,
+// exactly conservative boundary form).
+#include <gtest/gtest.h>
+
+#include "coupling/prescribed_bodies.hpp"
+#include "sph_ale/solver.hpp"
+
+using namespace coupling;
+
+namespace {
+
+// Records the RK3-weighted impulse of the tank (owner 0) on the fluid.
+class TankRecorder : public sph_ale::BoundaryMotion {
+ public:
+  explicit TankRecorder(PrescribedBodies& b) : b_(b) {}
+  Vec3 tank_impulse = Vec3::Zero();
+  void set_stage(double t, int st, sph_ale::SurfaceElements& e) override { b_.set_stage(t, st, e); }
+  void stage_loads(double t, int st, const sph_ale::SurfaceElements& e) override {
+    f_ = e.owner_forces()[0];
+    b_.stage_loads(t, st, e);
+  }
+  void advance_stage(int st, double dt) override {
+    static constexpr double w[3] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
+    tank_impulse += dt * w[st] * f_;
+    b_.advance_stage(st, dt);
+  }
+  void end_step(double t, double dt, sph_ale::SurfaceElements& e) override { b_.end_step(t, dt, e); }
+  void restore_step_start(sph_ale::SurfaceElements& e) override { b_.restore_step_start(e); }
+  double max_element_speed() const override { return b_.max_element_speed(); }
+
+ private:
+  PrescribedBodies& b_;
+  Vec3 f_ = Vec3::Zero();
+};
+
+}  // namespace
+
+TEST(PrescribedBodies, MeanLoadIsTheFluidsMomentumLoss) {
+  sph_ale::SimConfig c;
+  c.dimension = 2;
+  c.dx = 0.02;
+  c.c0 = 20.0;
+  c.wall_renormalisation = false;
+  c.wall_min_pressure = 0.0;  // as the body scenes: walls and bodies push, do not pull
+  c.domain_min = Vec3(-0.1, -0.1, 0);
+  c.domain_max = Vec3(0.7, 0.5, 0);
+  sph_ale::FluidBlockSpec fb;
+  fb.min = Vec3(0, 0, 0);
+  fb.max = Vec3(0.6, 0.4, 0);
+  c.blocks.push_back(fb);
+  sph_ale::WallSpec w;
+  w.name = "tank";
+  w.min = Vec3(0, 0, 0);
+  w.max = Vec3(0.6, 0.4, 0);
+  c.walls.push_back(w);
+  sph_ale::Solver solver(c);
+
+  PrescribedBodies bodies;
+  Kinematics k;
+  k.x = Vec3(0.2, 0.2, 0);
+  bodies.add(solver.elements(), "disk", Shape::circle(0.05), c.dx, k);
+  // fluid within dx/2 of the disk leaves, as the fix does (the lattice keeps dx/2 from walls)
+  sph_ale::Particles& P = solver.particles();
+  P.remove_unless([&](std::size_t i) { return (P.x[i] - k.x).norm() >= 0.05 + 0.5 * c.dx; });
+  TankRecorder rec(bodies);
+  solver.evaluate(&rec);
+
+  const Vec3 velocity(0.5, 0.2, 0);
+  const double interval = 2.5e-3;  // several fluid steps per interval
+  const Vec3 p0 = solver.totals().momentum;
+  Vec3 body_impulse = Vec3::Zero();
+  double t = 0.0;
+  for (int n = 0; n < 40; ++n) {
+    Kinematics end = bodies.kinematics(0);
+    end.x += velocity * interval;
+    bodies.begin_interval(t, t + interval, {end}, solver.elements());
+    int steps = 0;
+    while (solver.time() < t + interval - 1e-15) {
+      solver.step(0.0, t + interval - solver.time(), &rec);
+      ++steps;
+    }
+    EXPECT_GE(steps, 2);
+    t += interval;
+    EXPECT_NEAR(bodies.interval_covered(), interval, 1e-15);
+    body_impulse += interval * bodies.mean_load(0).force;
+    EXPECT_LT((bodies.kinematics(0).x - end.x).norm(), 1e-12);  // it is where it was sent
+    EXPECT_LT((bodies.kinematics(0).v - velocity).norm(), 1e-9);
+  }
+  const Vec3 p1 = solver.totals().momentum;
+  std::printf("t %.3f s: fluid momentum change %.6g %.6g, body impulse %.6g %.6g, tank %.6g %.6g\n", t,
+              (p1 - p0).x(), (p1 - p0).y(), body_impulse.x(), body_impulse.y(), rec.tank_impulse.x(),
+              rec.tank_impulse.y());
+  EXPECT_GT(body_impulse.norm(), 1e-3);  // the fluid did resist the motion
+  EXPECT_EQ(solver.wall_penetrations(), 0u);
+  // the fluid loses to the body and the tank exactly what they receive
+  const Vec3 gravity_impulse = solver.totals().mass * c.gravity * t;
+  EXPECT_LT(((p1 - p0) + body_impulse + rec.tank_impulse - gravity_impulse).norm(), 1e-10 * solver.totals().mass);
+}
