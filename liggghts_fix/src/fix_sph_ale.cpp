@@ -72,8 +72,18 @@ FixSphAle::~FixSphAle() = default;
 int FixSphAle::setmask() { return FixConst::POST_FORCE; }
 
 void FixSphAle::fail(const std::string& message) {
-  error->all(FLERR, message.c_str());
+  // messages of the scene reader already name their source ("fix sph/ale: override ...")
+  const std::string doubled = "fix sph/ale: fix sph/ale: ";
+  const std::string m = message.rfind(doubled, 0) == 0 ? message.substr(doubled.size() - 13) : message;
+  error->all(FLERR, m.c_str());
   std::exit(1);  // error->all does not return; it is not declared [[noreturn]]
+}
+
+// A message on the screen and in the log, as LIGGGHTS writes its own.
+void FixSphAle::info(const std::string& text) const {
+  if (comm->me != 0) return;
+  if (screen) std::fputs(text.c_str(), screen);
+  if (logfile) std::fputs(text.c_str(), logfile);
 }
 
 double FixSphAle::dem_time() const { return update->get_cur_time(); }
@@ -99,8 +109,7 @@ sph_ale::SimConfig FixSphAle::fluid_config() {
       g += Vec3(a[0], a[1], a[2]);
       have_gravity = true;
     }
-  if (!have_gravity && comm->me == 0 && screen)
-    std::fprintf(screen, "fix sph/ale: warning: no fix gravity, the fluid has no gravity\n");
+  if (!have_gravity) info("fix sph/ale: warning: no fix gravity, the fluid has no gravity\n");
 
   std::vector<std::string> base = {
       "dimension=" + std::to_string(dim_),
@@ -249,14 +258,15 @@ void FixSphAle::build_fluid() {
   walls_pvd_ = std::make_unique<sph_ale::PvdSeries>(config_.out_dir, "walls", "vtp");
   next_frame_time_ = t;
   (void)now;
-  if (comm->me == 0 && screen)
-    std::fprintf(screen,
+  char line[512];
+  std::snprintf(line, sizeof line,
                  "fix sph/ale: %zu fluid particles (dx %g m, c0 %g m/s, gravity %g %g %g m/s^2), %zu surface elements, "
                  "%zu bodies (%zu fluid particles inside them removed), coupling every %ld steps, "
                  "output in %s\n",
                  solver_->particles().size(), config_.dx, solver_->eos().c0, config_.gravity[0],
                  config_.gravity[1], config_.gravity[2], solver_->elements().size(),
                  bodies_.size(), removed_inside_bodies_, settings_.every, config_.out_dir.c_str());
+  info(line);
 }
 
 void FixSphAle::setup(int) {

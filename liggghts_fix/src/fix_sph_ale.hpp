@@ -50,6 +50,7 @@ class FixSphAle : public LAMMPS_NS::Fix {
   void write_frame();
   void write_summary() const;
   [[noreturn]] void fail(const std::string& message);
+  void info(const std::string& text) const;
   double dem_time() const;
 
   FixSettings settings_;

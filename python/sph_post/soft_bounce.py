@@ -6,18 +6,17 @@ OUT/bounce.csv       t, z, vz of the sphere centre (``fix print`` in
 OUT/log.liggghts     LIGGGHTS log; its ``bounce:`` line carries m, k_n, Y, tc, dt, steps and
                      the ``Loop time of ... for N steps`` line the time-stepping wall time
 
-numpy only; ``run_liggghts`` uses subprocess.
+numpy only; ``run_liggghts`` runs LIGGGHTS through sph_post.liggghts.
 """
 from __future__ import annotations
 
 import math
 import re
-import subprocess
-import time
 from pathlib import Path
 
 import numpy as np
 
+from . import liggghts
 from .outputs import read_csv
 
 IN_BOUNCE = Path(__file__).resolve().parents[2] / "examples" / "bouncing_sphere_soft" / "in.bounce"
@@ -27,27 +26,11 @@ IN_BOUNCE = Path(__file__).resolve().parents[2] / "examples" / "bouncing_sphere_
 
 
 def run_liggghts(exe, out_dir, variables: dict, input_file=IN_BOUNCE, timeout=None):
-    """Run ``exe -in input_file -var out OUT -var k v ... -log OUT/log.liggghts`` with OUT as
-    working directory (nothing is written beside the input file). Returns the process wall
-    time in seconds; raises RuntimeError with the log tail when LIGGGHTS fails."""
-    out = Path(out_dir).resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    exe = str(exe)
-    if "/" in exe:  # a path relative to the caller's directory, not to OUT
-        exe = str(Path(exe).resolve())
-    cmd = [exe, "-in", str(Path(input_file).resolve()), "-var", "out", str(out)]
-    for k, v in variables.items():
-        cmd += ["-var", str(k), str(v)]
-    cmd += ["-log", str(out / "log.liggghts"), "-screen", "none"]
-    t0 = time.perf_counter()
-    cp = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=timeout)
-    wall = time.perf_counter() - t0
-    log = out / "log.liggghts"
-    text = log.read_text(errors="replace") if log.exists() else ""
-    if cp.returncode != 0 or "ERROR" in text or not (out / "bounce.csv").exists():
-        tail = "\n".join((text + cp.stdout + cp.stderr).strip().splitlines()[-30:])
-        raise RuntimeError(f"{' '.join(cmd)}\nexited with {cp.returncode}:\n{tail}")
-    return wall
+    """Run the bounce input (sph_post.liggghts.run_liggghts) and require OUT/bounce.csv.
+    Returns the process wall time in seconds; raises RuntimeError with the log tail when
+    LIGGGHTS fails."""
+    return liggghts.run_liggghts(exe, input_file, out_dir, variables, expect=("bounce.csv",),
+                                 timeout=timeout)[2]
 
 
 # --------------------------------------------------------------------------- reading

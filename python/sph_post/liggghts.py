@@ -1,0 +1,56 @@
+"""Running LIGGGHTS input scripts (through build/bin/liggghts-sph or a stock ``liggghts``)
+from tests, examples and benchmarks, and reading what they write."""
+from __future__ import annotations
+
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def run_liggghts(exe, input_file, out_dir, variables: dict | None = None, expect=(),
+                 timeout=None, check=True):
+    """Run ``exe -in input_file -var out OUT -var k v ... -log OUT/log.liggghts -screen none``
+    with OUT as the working directory (nothing is written beside the input file).
+
+    Returns (completed_process, log_text, wall_seconds). With check=True raises
+    RuntimeError with the command and the tail of log + output when LIGGGHTS exits non-zero,
+    logs an ERROR, or a file named in ``expect`` (relative to OUT) is missing."""
+    out = Path(out_dir).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    exe = str(exe)
+    if "/" in exe:  # a path relative to the caller's directory, not to OUT
+        exe = str(Path(exe).resolve())
+    cmd = [exe, "-in", str(Path(input_file).resolve()), "-var", "out", str(out)]
+    for k, v in (variables or {}).items():
+        cmd += ["-var", str(k), str(v)]
+    cmd += ["-log", str(out / "log.liggghts"), "-screen", "none"]
+    t0 = time.perf_counter()
+    cp = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=timeout)
+    wall = time.perf_counter() - t0
+    log = out / "log.liggghts"
+    text = log.read_text(errors="replace") if log.exists() else ""
+    missing = [f for f in expect if not (out / f).exists()]
+    if check and (cp.returncode != 0 or "ERROR" in text or missing):
+        tail = "\n".join((text + cp.stdout + cp.stderr).strip().splitlines()[-30:])
+        raise RuntimeError(f"{' '.join(cmd)}\nexited with {cp.returncode}"
+                           f"{', missing ' + ', '.join(missing) if missing else ''}:\n{tail}")
+    return cp, text, wall
+
+
+def read_print_csv(path) -> dict[str, np.ndarray]:
+    """A CSV written by ``fix print ... file F title "a,b,c"``: columns by name."""
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    return {name: np.atleast_1d(data[name]) for name in data.dtype.names}
+
+
+def trajectory_deviation(t, y, t_ref, y_ref, y_start) -> float:
+    """Largest |y - y_ref| over the common time range (y_ref interpolated to t), relative to
+    the distance the reference travelled from y_start: the falling-disk comparison of a
+    LIGGGHTS atom through fix sph/ale against the standalone rigid body."""
+    t = np.asarray(t, float)
+    keep = t <= np.max(t_ref) + 1e-12
+    yr = np.interp(t[keep], t_ref, y_ref)
+    travel = np.max(np.abs(np.asarray(y_ref) - y_start))
+    return float(np.max(np.abs(np.asarray(y)[keep] - yr)) / travel)
