@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <omp.h>
 #include <sstream>
 
 #include "atom.h"
@@ -152,33 +153,43 @@ sph_ale::SimConfig FixSphAle::fluid_config() {
     fail("fix sph/ale: the scene has [[body]] entries; with LIGGGHTS the bodies are the atoms of "
          "the fix's group");
   sph_ale::SimConfig cfg = scene;
+  // LIGGGHTS (as LAMMPS) sets the OpenMP threads to 1 unless OMP_NUM_THREADS is set; the
+  // fluid then uses every core of this (single-rank) run unless numerics.threads says
+  if (cfg.threads == 0 && !std::getenv("OMP_NUM_THREADS")) cfg.threads = omp_get_num_procs();
   cfg.out_dir = settings_.out_dir;
   cfg.progress = false;
   return cfg;
 }
 
-void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
-  for (const MeshWallArg& w : settings_.walls) {
-    auto* fm = static_cast<FixMeshSurface*>(modify->find_fix_id(w.mesh_id.c_str()));
-    TriMesh* mesh = fm->triMesh();
-    if (mesh->isMoving())
-      fail("fix sph/ale: wall '" + w.mesh_id + "' moves (fix move/mesh); moving mesh walls are "
-           "not supported yet");
-    sph_ale::TriangleMesh tri;
-    const int n = mesh->sizeLocal();
-    for (int i = 0; i < n; ++i) {
-      std::array<Vec3, 3> t;
-      for (int j = 0; j < 3; ++j) {
-        double p[3];
-        mesh->node(i, j, p);
-        t[j] = Vec3(p[0], p[1], p[2]);
-      }
-      if (w.flip) std::swap(t[1], t[2]);
-      tri.triangles.push_back(t);
+// The triangles of a LIGGGHTS mesh now (this rank's, which is all of them on one rank),
+// oriented so that the normal points into the fluid.
+std::vector<coupling::Triangle> FixSphAle::mesh_triangles(std::size_t k) {
+  const MeshWallArg& w = settings_.walls[k];
+  auto* fm = static_cast<FixMeshSurface*>(modify->find_fix_id(w.mesh_id.c_str()));
+  if (!fm) fail("fix sph/ale: wall '" + w.mesh_id + "' no longer exists");
+  TriMesh* mesh = fm->triMesh();
+  std::vector<coupling::Triangle> tris(mesh->sizeLocal());
+  for (int i = 0; i < mesh->sizeLocal(); ++i) {
+    for (int j = 0; j < 3; ++j) {
+      double p[3];
+      mesh->node(i, j, p);
+      tris[i][j] = Vec3(p[0], p[1], p[2]);
     }
+    if (w.flip) std::swap(tris[i][1], tris[i][2]);
+  }
+  return tris;
+}
+
+void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
+  for (std::size_t k = 0; k < settings_.walls.size(); ++k) {
+    const MeshWallArg& w = settings_.walls[k];
     if (dim_ != 3) fail("fix sph/ale: wall '" + w.mesh_id + "': mesh walls need dimension 3");
-    const int owner = elements.add_owner(w.mesh_id);
-    sph_ale::add_triangle_mesh(elements, owner, tri, false, config_.dx, Vec3::Zero());
+    auto* fm = static_cast<FixMeshSurface*>(modify->find_fix_id(w.mesh_id.c_str()));
+    mesh_moving_.push_back(fm->triMesh()->isMoving());
+    meshes_.add(elements, w.mesh_id, mesh_triangles(k), config_.dx);
+    mesh_csv_.emplace_back(config_.out_dir + "/mesh_" + w.mesh_id + ".csv");
+    mesh_csv_.back() << "t,triangle,fx,fy,fz\n";
+    mesh_csv_.back().precision(10);
   }
 }
 
@@ -249,7 +260,9 @@ void FixSphAle::build_fluid() {
   add_mesh_walls(solver_->elements());
   const std::vector<Kinematics> now = sync_bodies();
   const double t = dem_time();
-  solver_->evaluate(&bodies_);
+  motion_.add(&meshes_);
+  motion_.add(&bodies_);
+  solver_->evaluate(&motion_);
   for (std::size_t k = 0; k < bodies_.size(); ++k) loads_[k] = {};
   namespace fs = std::filesystem;
   fs::create_directories(config_.out_dir);
@@ -286,11 +299,13 @@ void FixSphAle::couple() {
   const double t0 = solver_->time(), t1 = dem_time();
   if (t1 <= t0) return;
   bodies_.begin_interval(t0, t1, end, solver_->elements());
+  for (std::size_t k = 0; k < meshes_.size(); ++k)
+    if (mesh_moving_[k]) meshes_.begin_interval(t0, t1, k, mesh_triangles(k), solver_->elements());
   const double eps = 1e-12 * std::max(1.0, t1);
   while (solver_->time() < t1 - eps) {
-    solver_->step(0.0, t1 - solver_->time(), &bodies_);
+    solver_->step(0.0, t1 - solver_->time(), &motion_);
     if (auto bad = solver_->check_state()) {
-      solver_->restore_step_start(&bodies_);
+      solver_->restore_step_start(&motion_);
       sph_ale::write_particles_vtu(config_.out_dir + "/blowup_last_good.vtu", solver_->particles());
       write_summary();
       fail("fix sph/ale: fluid " + bad->message + " (LIGGGHTS step " +
@@ -335,6 +350,13 @@ void FixSphAle::write_frame() {
     fluid_pvd_->finish_frame();
     sph_ale::write_elements_vtp(dir + "/" + walls_pvd_->next_frame(solver_->time()), solver_->elements());
     walls_pvd_->finish_frame();
+  }
+  for (std::size_t k = 0; k < meshes_.size(); ++k) {
+    const auto loads = meshes_.triangle_loads(k, solver_->elements());
+    for (std::size_t j = 0; j < loads.size(); ++j)
+      mesh_csv_[k] << solver_->time() << "," << j << "," << loads[j].x() << "," << loads[j].y() << ","
+                   << loads[j].z() << "\n";
+    mesh_csv_[k].flush();
   }
   while (next_frame_time_ <= solver_->time() + 1e-12) next_frame_time_ += config_.output_interval;
 }
@@ -383,6 +405,7 @@ void FixSphAle::write_summary() const {
       {"simulated_time_s", solver_->time()},
       {"wall_s", run_wall_s_},
       {"fluid_wall_s", fluid_wall_s_},
+      {"threads", config_.threads},
       {"fix_share_of_wall_time", run_wall_s_ > 0 ? fluid_wall_s_ / run_wall_s_ : 0.0},
       {"particle_steps_per_s", fluid_wall_s_ > 0 ? psteps / fluid_wall_s_ : 0.0},
       {"metrics",

@@ -9,15 +9,19 @@
 // added to f and torque in post_force until the next coupling. No numerics here.
 //
 // Scope now: one MPI rank (the domain decomposition of the fluid is not written yet: the
-// fix stops with an error under mpirun -np > 1), static mesh walls.
+// fix stops with an error under mpirun -np > 1). Mesh walls may move (fix move/mesh);
+// their per-triangle fluid loads go to OUT/mesh_<ID>.csv at every frame.
 #pragma once
 #include <chrono>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
+#include "coupling/motion_group.hpp"
 #include "coupling/prescribed_bodies.hpp"
+#include "coupling/prescribed_meshes.hpp"
 #include "fix.h"
 #include "fix_arguments.hpp"
 #include "sph_ale/solver.hpp"
@@ -42,6 +46,7 @@ class FixSphAle : public LAMMPS_NS::Fix {
   void build_fluid();
   sph_ale::SimConfig fluid_config();
   void add_mesh_walls(sph_ale::SurfaceElements& elements);
+  std::vector<coupling::Triangle> mesh_triangles(std::size_t wall);
   // Atoms of the group <-> bodies: new atoms become bodies (fluid inside them removed),
   // atoms gone are deactivated. Returns the kinematics of every body now.
   std::vector<coupling::Kinematics> sync_bodies();
@@ -58,6 +63,10 @@ class FixSphAle : public LAMMPS_NS::Fix {
   sph_ale::SimConfig config_;
   std::unique_ptr<sph_ale::Solver> solver_;
   coupling::PrescribedBodies bodies_;
+  coupling::PrescribedMeshes meshes_;
+  coupling::MotionGroup motion_;
+  std::vector<bool> mesh_moving_;
+  std::vector<std::ofstream> mesh_csv_;  // per-triangle fluid loads of each mesh wall, per frame
   std::unordered_map<long long, std::size_t> body_of_tag_;
   std::vector<long long> tag_of_body_;
   std::vector<coupling::BodyLoad> loads_;

@@ -71,22 +71,29 @@ void add_polygon(SurfaceElements& el, int owner, const std::vector<Vec3>& points
   }
 }
 
+std::vector<std::array<double, 2>> triangle_element_centres(const std::array<Vec3, 3>& tri, double dx) {
+  const Vec3 e1 = tri[1] - tri[0], e2 = tri[2] - tri[0];
+  const double longest = std::max({e1.norm(), e2.norm(), (tri[2] - tri[1]).norm()});
+  const int k = std::max(1, static_cast<int>(std::ceil(longest / dx - 1e-9)));
+  std::vector<std::array<double, 2>> st;
+  st.reserve(static_cast<std::size_t>(k) * k);
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; i + j < k; ++j) {
+      st.push_back({(i + 1.0 / 3.0) / k, (j + 1.0 / 3.0) / k});  // upright triangle
+      if (i + j < k - 1) st.push_back({(i + 2.0 / 3.0) / k, (j + 2.0 / 3.0) / k});
+    }
+  return st;
+}
+
 void add_triangle_mesh(SurfaceElements& el, int owner, const TriangleMesh& mesh,
                        bool fluid_inside, double dx, const Vec3& velocity) {
   for (const auto& tri : mesh.triangles) {
     const Vec3 e1 = tri[1] - tri[0], e2 = tri[2] - tri[0];
     Vec3 normal = e1.cross(e2).normalized();
     if (fluid_inside) normal = -normal;
-    const double longest = std::max({e1.norm(), e2.norm(), (tri[2] - tri[1]).norm()});
-    const int k = std::max(1, static_cast<int>(std::ceil(longest / dx - 1e-9)));
-    const double a = 0.5 * e1.cross(e2).norm() / (k * k);
-    const Vec3 u = e1 / k, v = e2 / k;
-    for (int i = 0; i < k; ++i)
-      for (int j = 0; i + j < k; ++j) {
-        const Vec3 base = tri[0] + i * u + j * v;
-        el.add(base + (u + v) / 3.0, normal, a, velocity, owner);  // upright triangle
-        if (i + j < k - 1) el.add(base + 2.0 * (u + v) / 3.0, normal, a, velocity, owner);
-      }
+    const auto centres = triangle_element_centres(tri, dx);
+    const double a = 0.5 * e1.cross(e2).norm() / double(centres.size());
+    for (const auto& c : centres) el.add(tri[0] + c[0] * e1 + c[1] * e2, normal, a, velocity, owner);
   }
 }
 

@@ -98,3 +98,55 @@ TEST(PrescribedBodies, MeanLoadIsTheFluidsMomentumLoss) {
   const Vec3 gravity_impulse = solver.totals().mass * c.gravity * t;
   EXPECT_LT(((p1 - p0) + body_impulse + rec.tank_impulse - gravity_impulse).norm(), 1e-10 * solver.totals().mass);
 }
+
+// A mesh wall moved by another code (coupling/prescribed_meshes.hpp): its elements follow
+// the nodes linearly through the interval, with the nodes' velocity, the triangle's normal
+// and an equal share of its area; per-triangle loads add up to the owner's force.
+#include "coupling/prescribed_meshes.hpp"
+
+TEST(PrescribedMeshes, ElementsFollowTheNodes) {
+  sph_ale::SurfaceElements el;
+  el.add_owner("tank");
+  el.add(Vec3(9, 9, 9), Vec3(0, 0, 1), 1.0, Vec3::Zero(), 0);  // a wall element before the mesh
+  PrescribedMeshes meshes;
+  const std::vector<Triangle> plate = {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0)},
+                                       {Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)}};
+  const std::size_t m = meshes.add(el, "plate", plate, 0.25);
+  const std::size_t n = el.size() - 1;
+  EXPECT_EQ(n, 2u * 36u);  // longest edge sqrt 2: k = ceil(sqrt(2) / 0.25) = 6, k^2 each
+  double area = 0.0;
+  for (std::size_t e = 1; e < el.size(); ++e) area += el.area[e];
+  EXPECT_NEAR(area, 1.0, 1e-12);
+  const std::vector<Vec3> x_start(el.x.begin() + 1, el.x.end());
+
+  // the plate is lifted by 0.1 m and tilted: node (1, 1, 0) rises by a further 0.2 m
+  std::vector<Triangle> end = plate;
+  for (auto& tri : end)
+    for (auto& p : tri) p.z() += 0.1 + (p.x() == 1 && p.y() == 1 ? 0.2 : 0.0);
+  meshes.begin_interval(1.0, 1.5, m, end, el);
+  meshes.set_stage(1.25, 1, el);
+  const std::vector<Vec3> x_mid(el.x.begin() + 1, el.x.end()), u_mid(el.u.begin() + 1, el.u.end());
+  EXPECT_EQ(el.x[0], Vec3(9, 9, 9));  // other owners untouched
+  EXPECT_NEAR(meshes.max_element_speed(), 0.6, 1e-12);
+  meshes.end_step(1.5, 0.25, el);
+  for (std::size_t e = 1; e < el.size(); ++e) {
+    const Vec3& a = x_start[e - 1];
+    const Vec3& b = el.x[e];
+    EXPECT_LT((x_mid[e - 1] - 0.5 * (a + b)).norm(), 1e-12);  // linear in time
+    EXPECT_LT((u_mid[e - 1] - (b - a) / 0.5).norm(), 1e-12);  // with the nodes' velocity
+    EXPECT_NEAR(b.x(), a.x(), 1e-12);                         // nodes moved vertically only
+    // on the end plate z = 0.1 + 0.2 * (share of node (1, 1)), between 0.1 and 0.3
+    EXPECT_GT(b.z(), 0.1);
+    EXPECT_LT(b.z(), 0.3);
+    EXPECT_NEAR(el.n[e].norm(), 1.0, 1e-12);
+    EXPECT_GT(el.n[e].z(), 0.9);
+  }
+  // an element's z on the end plate is exactly 0.1 + 0.2 * its barycentric weight of
+  // node (1, 1): for the first triangle (0,0)-(1,0)-(1,1) that weight is y
+  for (std::size_t e = 1; e < 1 + 36; ++e) EXPECT_NEAR(el.x[e].z(), 0.1 + 0.2 * el.x[e].y(), 1e-12);
+  // loads per triangle add up to the owner's total
+  for (std::size_t e = 0; e < el.size(); ++e) el.force[e] = Vec3(0.0, 0.0, double(e));
+  const auto loads = meshes.triangle_loads(m, el);
+  ASSERT_EQ(loads.size(), 2u);
+  EXPECT_NEAR((loads[0] + loads[1]).z(), el.owner_forces()[1].z(), 1e-12);
+}

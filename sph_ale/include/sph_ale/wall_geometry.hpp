@@ -1,6 +1,7 @@
 // Discretisation of wall shapes into surface elements of size about dx (DESIGN.md §3):
 // segments in 2D, rectangles and sub-divided triangles in 3D. Normals point into the fluid.
 #pragma once
+#include <array>
 #include <vector>
 
 #include "sph_ale/stl_reader.hpp"
@@ -21,6 +22,10 @@ void add_box(SurfaceElements& el, int owner, int dimension, const Vec3& lo, cons
 // Closed polygon in 2D (either orientation).
 void add_polygon(SurfaceElements& el, int owner, const std::vector<Vec3>& points,
                  bool fluid_inside, double dx, const Vec3& velocity);
+
+// The centres of the k^2 similar triangles a facet splits into, k = ceil(longest edge /
+// dx), as coordinates (s, t) of p = a + s (b - a) + t (c - a); each has 1/k^2 of the area.
+std::vector<std::array<double, 2>> triangle_element_centres(const std::array<Vec3, 3>& tri, double dx);
 
 // Triangle mesh in 3D: each facet is split into k^2 similar triangles, k = ceil(edge/dx).
 // Facet normals follow the vertex order (outward for a solid); fluid_inside flips them.

@@ -1,0 +1,58 @@
+"""LIGGGHTS meshes as fluid walls (issue 4): a `fix mesh/surface` plate moved by
+`fix move/mesh` is the bottom of a water column (examples/liggghts_moving_mesh, 0.2 m cube
+of water, dx 0.025 m, plate rising at 0.05 m/s for 0.5 s).
+
+Checks, with their tolerances:
+- the fluid rises with the plate: mean particle height up by vz t within 5 %;
+- the time-mean fluid load on the plate (t > 0.1 s, after the start-up pressure wave has
+  crossed the column a few times) equals the water's weight within 5 % (measured 1.5 %;
+  the plate is lifted at constant speed, so no inertial load; the static column at this
+  coarse resolution reads +3.7 %, the kernel-sum error of P_b);
+- the per-triangle loads of OUT/mesh_plate.csv add up to the plate's total in summary.json.
+(stock LIGGGHTS 3.8 segfaults in fix mesh/surface with -screen none: the screen goes to a file)
+"""
+import json
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sph_post import outputs
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "liggghts_moving_mesh"
+VZ, STEPS, DT = 0.05, 1000, 5e-4
+
+
+@pytest.fixture(scope="module")
+def piston(liggghts_exe, tmp_path_factory):
+    out = tmp_path_factory.mktemp("piston")
+    cmd = [str(liggghts_exe), "-in", str(EXAMPLE / "in.piston"), "-var", "out", str(out),
+           "-var", "vz", str(VZ), "-var", "steps", str(STEPS), "-var", "stl", str(EXAMPLE / "plate.stl"),
+           "-log", str(out / "log.liggghts"), "-screen", str(out / "screen.txt")]
+    cp = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=600)
+    log = (out / "log.liggghts").read_text()
+    assert cp.returncode == 0 and "ERROR" not in log, log[-3000:] + cp.stderr
+    return out
+
+
+def test_fluid_rises_with_the_moving_mesh(piston):
+    frames = outputs.read_pvd(piston / "fluid.pvd")
+    z0 = outputs.read_vtk(frames[0][1])["points"][:, 2].mean()
+    z1 = outputs.read_vtk(frames[-1][1])["points"][:, 2].mean()
+    t = frames[-1][0]
+    assert t == pytest.approx(STEPS * DT, rel=1e-9)
+    assert (z1 - z0) == pytest.approx(VZ * t, rel=0.05)
+
+
+def test_mean_plate_load_is_the_weight_and_triangles_add_up(piston):
+    summary = json.loads((piston / "summary.json").read_text())
+    weight = summary["metrics"]["fluid_mass"] * 9.81
+    rows = np.genfromtxt(piston / "mesh_plate.csv", delimiter=",", names=True)
+    times = np.unique(rows["t"])
+    total = np.array([rows["fz"][rows["t"] == t].sum() for t in times])
+    assert set(rows["triangle"].astype(int)) == {0, 1}
+    mean = -total[times > 0.1].mean()  # the load on the plate points down
+    print(f"mean plate load {mean:.2f} N, weight {weight:.2f} N")
+    assert mean == pytest.approx(weight, rel=0.05)
+    assert total[-1] == pytest.approx(summary["metrics"]["walls"]["plate"]["force_N"][2], rel=1e-6)
