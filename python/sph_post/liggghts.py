@@ -10,9 +10,12 @@ import numpy as np
 
 
 def run_liggghts(exe, input_file, out_dir, variables: dict | None = None, expect=(),
-                 timeout=None, check=True):
+                 timeout=None, check=True, screen=None):
     """Run ``exe -in input_file -var out OUT -var k v ... -log OUT/log.liggghts -screen none``
     with OUT as the working directory (nothing is written beside the input file).
+    screen: a file name (relative to OUT) to write the screen output to instead of
+    ``-screen none`` (stock LIGGGHTS 3.8 segfaults in fix mesh/surface without a screen);
+    it is checked for ERROR lines as the log is.
 
     Returns (completed_process, log_text, wall_seconds). With check=True raises
     RuntimeError with the command and the tail of log + output when LIGGGHTS exits non-zero,
@@ -25,15 +28,17 @@ def run_liggghts(exe, input_file, out_dir, variables: dict | None = None, expect
     cmd = [exe, "-in", str(Path(input_file).resolve()), "-var", "out", str(out)]
     for k, v in (variables or {}).items():
         cmd += ["-var", str(k), str(v)]
-    cmd += ["-log", str(out / "log.liggghts"), "-screen", "none"]
+    screen_path = None if screen is None else out / screen
+    cmd += ["-log", str(out / "log.liggghts"), "-screen", "none" if screen_path is None else str(screen_path)]
     t0 = time.perf_counter()
     cp = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=timeout)
     wall = time.perf_counter() - t0
     log = out / "log.liggghts"
     text = log.read_text(errors="replace") if log.exists() else ""
+    screen_text = screen_path.read_text(errors="replace") if screen_path and screen_path.exists() else ""
     missing = [f for f in expect if not (out / f).exists()]
-    if check and (cp.returncode != 0 or "ERROR" in text or missing):
-        tail = "\n".join((text + cp.stdout + cp.stderr).strip().splitlines()[-30:])
+    if check and (cp.returncode != 0 or "ERROR" in text or "ERROR" in screen_text or missing):
+        tail = "\n".join((text + screen_text + cp.stdout + cp.stderr).strip().splitlines()[-30:])
         raise RuntimeError(f"{' '.join(cmd)}\nexited with {cp.returncode}"
                            f"{', missing ' + ', '.join(missing) if missing else ''}:\n{tail}")
     return cp, text, wall
