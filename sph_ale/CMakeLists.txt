@@ -2,7 +2,8 @@
 file(GLOB SPH_ALE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(sph_ale ${SPH_ALE_SOURCES})
 target_include_directories(sph_ale PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sph_ale PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
+find_package(MPI REQUIRED COMPONENTS CXX)
+target_link_libraries(sph_ale PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json MPI::MPI_CXX
                       PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
 # Scene-file reader and the command-line driver (their own targets: they link coupling,

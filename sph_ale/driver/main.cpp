@@ -6,6 +6,7 @@
 
 #include "coupling/bodies_run.hpp"
 #include "scene.hpp"
+#include "sph_ale/domain_decomposition.hpp"
 #include "sph_ale/simulation.hpp"
 
 int main(int argc, char** argv) {
@@ -36,16 +37,21 @@ int main(int argc, char** argv) {
     scene.out_dir = out_dir.empty() ? "out/" + name : out_dir;
     coupling::BodiesRun bodies(scene.bodies);
     const sph_ale::SimConfig& config = scene;
+    // under mpirun (sph_ale/domain_decomposition.hpp) every rank runs, rank 0 reports
     const sph_ale::RunOutcome outcome =
         sph_ale::run_simulation(config, scene_path, scene.bodies.bodies.empty() ? nullptr : &bodies);
-    if (outcome.exit_code != 0) {
-      std::cerr << "error: " << outcome.message << std::endl;
-    } else {
-      std::cerr << outcome.message << std::endl;
+    if (sph_ale::mpi_rank() == 0) {
+      if (outcome.exit_code != 0) {
+        std::cerr << "error: " << outcome.message << std::endl;
+      } else {
+        std::cerr << outcome.message << std::endl;
+      }
     }
+    sph_ale::mpi_finalize();
     return outcome.exit_code;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << std::endl;
+    if (sph_ale::mpi_rank() == 0) std::cerr << "error: " << e.what() << std::endl;
+    sph_ale::mpi_finalize();
     return 2;
   }
 }

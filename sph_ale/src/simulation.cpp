@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "sph_ale/domain_decomposition.hpp"
 #include "sph_ale/solver.hpp"
 #include "sph_ale/vtk_output.hpp"
 
@@ -29,14 +31,18 @@ nlohmann::json vec_json(const Vec3& v, int dim) {
   return a;
 }
 
+// One CSV file written row by row; a disabled series (ranks other than 0) writes nothing.
 class CsvSeries {
  public:
-  CsvSeries(const std::string& path, const std::vector<std::string>& columns) : out_(path) {
+  CsvSeries(const std::string& path, const std::vector<std::string>& columns, bool enabled = true) {
+    if (!enabled) return;
+    out_.open(path);
     out_.precision(10);
     for (std::size_t k = 0; k < columns.size(); ++k) out_ << (k ? "," : "") << columns[k];
     out_ << "\n";
   }
   void row(const std::vector<double>& values) {
+    if (!out_.is_open()) return;
     for (std::size_t k = 0; k < values.size(); ++k) out_ << (k ? "," : "") << values[k];
     out_ << "\n";
     out_.flush();
@@ -56,20 +62,38 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   const SimConfig& cfg = solver.config();
   const int dim = cfg.dimension;
 
-  fs::create_directories(cfg.out_dir);
+  // under mpirun: a regular grid of boxes over the domain, one per rank; rank 0 writes
+  std::unique_ptr<DomainDecomposition> decomp;
+  if (mpi_launched()) {
+    if (ext)
+      throw std::invalid_argument("rigid bodies under mpirun are not supported yet; run the scene on one rank");
+    decomp = std::make_unique<DomainDecomposition>(
+        MPI_COMM_WORLD, dim, DomainDecomposition::regular_grid(MPI_COMM_WORLD, dim, cfg.domain_min, cfg.domain_max),
+        solver.kernel().support());
+    solver.set_decomposition(decomp.get());
+  }
+  const bool writer = !decomp || decomp->rank() == 0;
+  const int ranks = decomp ? decomp->size() : 1;
+  auto global_particles = [&]() {
+    return decomp ? std::size_t(decomp->sum((long long)solver.owned())) : solver.particles().size();
+  };
+
   const std::string dir = cfg.out_dir;
-  fs::remove(dir + "/summary.json");  // never leave a stale result beside a new run
+  if (writer) {
+    fs::create_directories(cfg.out_dir);
+    fs::remove(dir + "/summary.json");  // never leave a stale result beside a new run
+  }
 
   std::vector<std::string> fluid_cols = {"t", "step", "dt", "kinetic_energy", "mass", "momentum_x",
                                          "momentum_y", "momentum_z", "front_x", "max_speed"};
-  CsvSeries fluid_csv(dir + "/fluid.csv", fluid_cols);
+  CsvSeries fluid_csv(dir + "/fluid.csv", fluid_cols, writer);
   std::vector<std::string> wall_cols = {"t"};
   for (const auto& name : solver.elements().owner_names)
     for (const char* c : {"_fx", "_fy", "_fz"}) wall_cols.push_back(name + c);
-  CsvSeries walls_csv(dir + "/walls.csv", wall_cols);
+  CsvSeries walls_csv(dir + "/walls.csv", wall_cols, writer);
   std::vector<std::string> probe_cols = {"t"};
   for (const auto& p : cfg.probes) probe_cols.push_back(p.name);
-  CsvSeries probes_csv(dir + "/probes.csv", probe_cols);
+  CsvSeries probes_csv(dir + "/probes.csv", probe_cols, writer);
   PvdSeries fluid_pvd(dir, "fluid", "vtu"), walls_pvd(dir, "walls", "vtp");
   if (ext) ext->open(dir);
 
@@ -88,10 +112,13 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       for (int d = 0; d < 3; ++d) wr.push_back(f[d]);
     walls_csv.row(wr);
     if (vtk && cfg.write_vtk) {
-      write_particles_vtu(dir + "/" + fluid_pvd.next_frame(solver.time()), solver.particles());
-      fluid_pvd.finish_frame();
-      write_elements_vtp(dir + "/" + walls_pvd.next_frame(solver.time()), solver.elements());
-      walls_pvd.finish_frame();
+      const Particles all = solver.gathered_particles();  // collective under MPI
+      if (writer) {
+        write_particles_vtu(dir + "/" + fluid_pvd.next_frame(solver.time()), all);
+        fluid_pvd.finish_frame();
+        write_elements_vtp(dir + "/" + walls_pvd.next_frame(solver.time()), solver.elements());
+        walls_pvd.finish_frame();
+      }
     }
     if (ext) ext->write_frame(solver, dir, vtk && cfg.write_vtk);
   };
@@ -143,15 +170,16 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       outcome.exit_code = 3;
       outcome.message = bad->message + "; the last good state (step " +
                         std::to_string(bad->step - 1) + ") is in " + dir + "/blowup_last_good.vtu";
-      write_particles_vtu(dir + "/blowup_last_good.vtu", solver.particles());
+      const Particles all = solver.gathered_particles();
+      if (writer) write_particles_vtu(dir + "/blowup_last_good.vtu", all);
       blowup_json = {{"step", bad->step}, {"time_s", bad->time}, {"particle", bad->particle},
                      {"quantity", bad->quantity}, {"value", bad->value}, {"message", bad->message}};
       break;
     }
     if (ext) ext->after_step(solver);
-    if (!warned_c0 && solver.particles().size() > 0 && solver.max_speed_seen() > 0.1 * cfg.c0) {
+    if (!warned_c0 && solver.max_speed_seen() > 0 && solver.max_speed_seen() > 0.1 * cfg.c0) {
       warned_c0 = true;
-      std::cerr << "warning: speed " << solver.max_speed_seen() << " m/s exceeds c0/10 = "
+      if (writer) std::cerr << "warning: speed " << solver.max_speed_seen() << " m/s exceeds c0/10 = "
                 << 0.1 * cfg.c0 << " m/s at t = " << solver.time()
                 << " s: density variations may exceed 1 % (raise fluid.c0)\n";
     }
@@ -163,7 +191,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       write_frame(true);
       while (next_output <= solver.time() + eps) next_output += cfg.output_interval;
     }
-    if (cfg.progress && seconds_since(last_progress) > 5.0) {
+    if (writer && cfg.progress && seconds_since(last_progress) > 5.0) {
       last_progress = Clock::now();
       const double el = seconds_since(t_run);
       const double frac = solver.time() / cfg.t_end;
@@ -175,7 +203,8 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   const double wall_s = seconds_since(t_run);
 
   const FluidTotals fin = solver.totals();
-  const double psteps = double(solver.particles().size()) * double(solver.steps());
+  const std::size_t n_particles = global_particles();
+  const double psteps = double(n_particles) * double(solver.steps());
   nlohmann::json metrics;
   metrics["front_x_m"] = fin.max_position.x();
   metrics["max_speed_m_s"] = fin.max_speed;
@@ -207,7 +236,8 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       {"c0", cfg.c0},
       {"cfl", cfg.cfl},
       {"order", cfg.order},
-      {"particles", solver.particles().size()},
+      {"particles", n_particles},
+      {"mpi_ranks", ranks},
       {"surface_elements", solver.elements().size()},
       {"steps", solver.steps()},
       {"simulated_time_s", solver.time()},
@@ -221,11 +251,11 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       {"metrics", metrics},
   };
   if (!blowup_json.is_null()) summary["blow_up"] = blowup_json;
-  {
+  if (writer) {
     std::ofstream out(dir + "/summary.json.tmp");
     out << summary.dump(2) << "\n";
   }
-  fs::rename(dir + "/summary.json.tmp", dir + "/summary.json");
+  if (writer) fs::rename(dir + "/summary.json.tmp", dir + "/summary.json");
   if (outcome.exit_code == 0)
     outcome.message = "completed " + std::to_string(solver.steps()) + " steps, t = " +
                       std::to_string(solver.time()) + " s, wall " + std::to_string(wall_s) +

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sph_ale/domain_decomposition.hpp"
 #include "sph_ale/fluid_init.hpp"
 #include "sph_ale/rk3.hpp"
 #include "sph_ale/wall_geometry.hpp"
@@ -73,6 +74,18 @@ Solver::Solver(const SimConfig& config)
   element_grid_.configure(config_.dimension, config_.domain_min - pad, config_.domain_max + pad, support);
 }
 
+void Solver::set_decomposition(DomainDecomposition* decomposition) {
+  decomp_ = decomposition;
+  if (!decomp_) return;
+  decomp_->keep_owned(particles_);
+  n_owned_ = particles_.size();
+}
+
+Particles Solver::gathered_particles() const {
+  if (!decomp_) return particles_;
+  return decomp_->gather(particles_, n_owned_);
+}
+
 void Solver::update_derived() {
   Particles& P = particles_;
   const std::size_t n = P.size();
@@ -90,7 +103,7 @@ void Solver::update_derived() {
 
 void Solver::build_neighbours() {
   Particles& P = particles_;
-  const std::size_t n = P.size();
+  const std::size_t n = owned();  // lists for owned particles; the grid holds the halo too
   const double support = kernel_.support();
   const double s2 = support * support;
   particle_grid_.build(P.x);
@@ -180,7 +193,7 @@ void Solver::build_neighbours() {
 // exchanged with walls stays exact.
 void Solver::compute_wall_factors() {
   Particles& P = particles_;
-  const std::size_t n = P.size();
+  const std::size_t n = owned();
   constexpr int kMaxClusters = 4;
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
@@ -293,9 +306,9 @@ Mat3 Solver::wall_renormalisation_matrix(std::size_t i, const Mat3& t_pairs) con
 
 void Solver::compute_gradients() {
   Particles& P = particles_;
-  const std::size_t n = P.size();
-  p_spread_.resize(n);
-  u_spread_.resize(n);
+  const std::size_t n = owned();
+  p_spread_.resize(P.size());
+  u_spread_.resize(P.size());
   const int dim = config_.dimension;
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
@@ -332,6 +345,7 @@ void Solver::compute_gradients() {
     p_spread_[i] = ps;
     u_spread_[i] = us;
   }
+  if (decomp_) decomp_->exchange_halo_gradients(P, p_spread_, u_spread_, n);
 }
 
 PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
@@ -353,7 +367,7 @@ PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
 template <bool Muscl, Limiter Lim>
 void Solver::compute_pair_fluxes() {
   const Particles& P = particles_;
-  const std::size_t n = P.size();
+  const std::size_t n = owned();
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t a = 0; a < n; ++a) {
     for (std::size_t k = pair_start_[a]; k < pair_start_[a + 1]; ++k) {
@@ -408,7 +422,7 @@ void Solver::compute_fluxes() {
   }
 
   Particles& P = particles_;
-  const std::size_t n = P.size();
+  const std::size_t n = owned();
   const Vec3 g = config_.gravity;
   const SurfaceElements& E = elements_;
   const double pmin = config_.wall_min_pressure;
@@ -456,11 +470,15 @@ void Solver::compute_element_loads() {
   const Particles& P = particles_;
   std::fill(E.pressure.begin(), E.pressure.end(), 0.0);
   std::fill(E.pressure_shepard.begin(), E.pressure_shepard.end(), 0.0);  // holds the weights first
-  for (std::size_t i = 0; i < P.size(); ++i)
+  for (std::size_t i = 0; i < owned(); ++i)
     for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
       E.pressure[wall_b_[k]] += 2.0 * P.w[i] * wall_pstar_[k] * wall_w_[k];
       E.pressure_shepard[wall_b_[k]] += 2.0 * P.w[i] * wall_w_[k];
     }
+  if (decomp_ && E.size() > 0) {  // every rank holds every element: sum the ranks' parts
+    decomp_->sum(E.pressure.data(), static_cast<int>(E.size()));
+    decomp_->sum(E.pressure_shepard.data(), static_cast<int>(E.size()));
+  }
   // Loads. Without the wall renormalisation, eq. 4 keeps the exchanged momentum exact
   // (tests/unit/test_conservation.cpp). With it, the fluid no longer receives exactly
   // -s_b P_b n_b and the load that matches the fluid's state is the local pressure: on a
@@ -483,6 +501,7 @@ void Solver::compute_element_loads() {
 
 void Solver::rhs(double t, int stage, BoundaryMotion* motion) {
   if (motion) motion->set_stage(t, stage, elements_);
+  if (decomp_) decomp_->exchange_halo(particles_, n_owned_);
   update_derived();
   build_neighbours();
   if (config_.order >= 2) compute_gradients();
@@ -496,11 +515,16 @@ void Solver::evaluate(BoundaryMotion* motion) {
   const Particles& P = particles_;
   double sig = motion && P.size() > 0 ? eos_.c0 + motion->max_element_speed() : 0.0;
   double acc = 0.0, vmax = 0.0;
-  for (std::size_t i = 0; i < P.size(); ++i) {
+  for (std::size_t i = 0; i < owned(); ++i) {
     const double v = P.u[i].norm();
     vmax = std::max(vmax, v);
     sig = std::max(sig, P.c[i] + v);
     acc = std::max(acc, (P.dmom_dt[i] / P.m[i]).norm());
+  }
+  if (decomp_) {  // one time step for all ranks
+    sig = decomp_->max(sig);
+    acc = decomp_->max(acc);
+    vmax = decomp_->max(vmax);
   }
   max_signal_ = sig;
   max_accel_ = acc;
@@ -516,6 +540,11 @@ double Solver::stable_dt() const {
 
 double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
   Particles& P = particles_;
+  if (decomp_) {  // particles that crossed into a neighbour's box change owner
+    P.resize(n_owned_);
+    decomp_->migrate(P);
+    n_owned_ = P.size();
+  }
   const std::size_t n = P.size();
   P.x0 = P.x; P.w0 = P.w; P.m0 = P.m; P.mom0 = P.mom;
   element_x0_ = elements_.x;
@@ -569,7 +598,7 @@ std::size_t Solver::enforce_impermeability() {
   const double support = kernel_.support();
   const double half = config_.dimension == 2 ? 0.5 : 0.5 * std::sqrt(2.0);
   std::size_t count = 0;
-  for (std::size_t i = 0; i < P.size(); ++i) {
+  for (std::size_t i = 0; i < owned(); ++i) {
     double best_d = 0.0;
     std::size_t best_b = E.size();
     element_grid_.for_each_near(P.x[i], [&](std::size_t b) {
@@ -594,10 +623,16 @@ std::size_t Solver::enforce_impermeability() {
 }
 
 std::optional<BlowUp> Solver::check_state() const {
+  std::optional<BlowUp> found = local_blowup();
+  if (!decomp_) return found;
+  return decomp_->agree(found);
+}
+
+std::optional<BlowUp> Solver::local_blowup() const {
   const Particles& P = particles_;
   const double tol = config_.max_density_ratio;
   const double vmax = config_.c0;  // Mach 1 ends the weakly compressible model
-  for (std::size_t i = 0; i < P.size(); ++i) {
+  for (std::size_t i = 0; i < owned(); ++i) {
     BlowUp b;
     b.step = steps_;
     b.time = time_;
@@ -655,13 +690,22 @@ void Solver::restore_step_start(BoundaryMotion* motion) {
 FluidTotals Solver::totals() const {
   const Particles& P = particles_;
   FluidTotals t;
-  for (std::size_t i = 0; i < P.size(); ++i) {
+  for (std::size_t i = 0; i < owned(); ++i) {
     t.mass += P.m[i];
     t.momentum += P.mom[i];
     const Vec3 u = P.mom[i] / P.m[i];
     t.kinetic_energy += 0.5 * P.m[i] * u.squaredNorm();
     t.max_speed = std::max(t.max_speed, u.norm());
     t.max_position = t.max_position.cwiseMax(P.x[i]);
+  }
+  if (decomp_) {
+    double v[5] = {t.mass, t.momentum.x(), t.momentum.y(), t.momentum.z(), t.kinetic_energy};
+    decomp_->sum(v, 5);
+    t.mass = v[0];
+    t.momentum = Vec3(v[1], v[2], v[3]);
+    t.kinetic_energy = v[4];
+    t.max_speed = decomp_->max(t.max_speed);
+    for (int d = 0; d < 3; ++d) t.max_position[d] = decomp_->max(t.max_position[d]);
   }
   return t;
 }
@@ -681,12 +725,18 @@ double Solver::probe_pressure(const Vec3& position) const {
   const double s2 = kernel_.support() * kernel_.support();
   double num = 0.0, den = 0.0;
   // the grid was built at the last stage; positions moved since by at most one step
-  for (std::size_t i = 0; i < P.size(); ++i) {
+  for (std::size_t i = 0; i < owned(); ++i) {
     const double r2 = (P.x[i] - position).squaredNorm();
     if (r2 >= s2) continue;
     const double W = kernel_.value(std::sqrt(r2));
     num += P.w[i] * P.p[i] * W;
     den += P.w[i] * W;
+  }
+  if (decomp_) {
+    double v[2] = {num, den};
+    decomp_->sum(v, 2);
+    num = v[0];
+    den = v[1];
   }
   return den > 0.0 ? num / den : 0.0;
 }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "sph_ale/cell_grid.hpp"
+#include "sph_ale/blowup.hpp"
 #include "sph_ale/config.hpp"
 #include "sph_ale/eos.hpp"
 #include "sph_ale/kernel.hpp"
@@ -49,14 +50,6 @@ class BoundaryMotion {
   virtual double max_element_speed() const = 0;
 };
 
-struct BlowUp {
-  std::size_t step = 0;
-  double time = 0.0;
-  std::size_t particle = 0;
-  std::string quantity;
-  double value = 0.0;
-  std::string message;
-};
 
 struct FluidTotals {
   double mass = 0.0;
@@ -65,6 +58,8 @@ struct FluidTotals {
   double max_speed = 0.0;
   Vec3 max_position = Vec3::Constant(-1e300);
 };
+
+class DomainDecomposition;
 
 class Solver {
  public:
@@ -77,6 +72,17 @@ class Solver {
   const Particles& particles() const { return particles_; }
   SurfaceElements& elements() { return elements_; }
   const SurfaceElements& elements() const { return elements_; }
+
+  // Runs this solver as one rank of a domain decomposition (call once, before the first
+  // evaluate or step): keeps the particles inside this rank's box; the others' near it
+  // arrive as halo particles each stage. particles() then holds the owned particles
+  // first (owned() of them) and the halo after them.
+  void set_decomposition(DomainDecomposition* decomposition);
+  const DomainDecomposition* decomposition() const { return decomp_; }
+  std::size_t owned() const { return decomp_ ? n_owned_ : particles_.size(); }
+  // All ranks' particles on rank 0 (empty elsewhere), or this solver's particles when
+  // serial; collective under a decomposition. For output frames.
+  Particles gathered_particles() const;
 
   double time() const { return time_; }
   std::size_t steps() const { return steps_; }
@@ -103,6 +109,7 @@ class Solver {
   double wall_penetration_max_depth() const { return max_penetration_depth_; }
 
  private:
+  std::optional<BlowUp> local_blowup() const;
   void update_derived();
   void build_neighbours();
   void compute_gradients();
@@ -139,6 +146,8 @@ class Solver {
   std::vector<Mat3> wall_renorm_;   // T_i^-1 near walls, identity elsewhere
   std::vector<double> wall_omega_;  // 1: truncation explained by walls, 0: free surface
 
+  DomainDecomposition* decomp_ = nullptr;
+  std::size_t n_owned_ = 0;
   bool parallel_ = true;
   double time_ = 0.0;
   std::size_t steps_ = 0;

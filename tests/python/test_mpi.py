@@ -1,0 +1,94 @@
+"""Domain decomposition of the standalone driver under mpirun (issue 4, "Standalone sph-ale
+uses the same decomposition on a regular grid under mpirun"; sph_ale/domain_decomposition.hpp).
+
+A 2D dam break (dx 0.04 m, 1 m x 2 m column) in a domain cut down to x <= 2 m so that the
+two ranks' boxes (split at x = 0.95 m) both hold water from the start, run to t = 0.45 s
+on 1 and on 2 ranks. The two runs differ only in the order of floating-point sums (pair
+fluxes across the cut are evaluated on both sides, element pressures summed over ranks),
+so they agree to round-off growing through the run; stated tolerance: totals and front
+within 1e-6 relative (measured ~1e-9 at 0.6 s), mass exactly to 1e-12, every VTK frame
+with all 1250 particles on rank 0's output.
+"""
+import json
+import os
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from sph_post import outputs
+
+SETS = ["numerics.dx=0.04", "numerics.t_end=0.45", "numerics.threads=1", "domain.max=[2.0,2.5]",
+        "wall.0.max=[2.0,2.4]", "output.interval=0.05"]
+
+
+def mpirun():
+    exe = shutil.which("mpirun")
+    if exe is None:
+        pytest.fail("mpirun not found: scripts/setup.sh installs openmpi-bin", pytrace=False)
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    return exe, env
+
+
+def run(sph_ale_exe, repo_root, out, ranks, extra=()):
+    exe, env = mpirun()
+    cmd = [exe, "-np", str(ranks), str(sph_ale_exe), "run", str(repo_root / "examples/dambreak_2d/dambreak.toml"),
+           "--out", str(out)]
+    for s in list(SETS) + list(extra):
+        cmd += ["--set", s]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=900, env=env)
+
+
+@pytest.fixture(scope="module")
+def runs(sph_ale_exe, repo_root, tmp_path_factory):
+    out = {}
+    for ranks in (1, 2):
+        d = tmp_path_factory.mktemp(f"np{ranks}")
+        cp = run(sph_ale_exe, repo_root, d, ranks)
+        assert cp.returncode == 0, cp.stdout + cp.stderr
+        out[ranks] = d
+    return out
+
+
+def test_two_ranks_match_one_rank(runs):
+    a = outputs.read_fluid_csv(runs[1])
+    b = outputs.read_fluid_csv(runs[2])
+    assert len(a["t"]) == len(b["t"]) >= 9
+    np.testing.assert_allclose(b["t"], a["t"], rtol=1e-9)
+    np.testing.assert_allclose(b["mass"], a["mass"], rtol=1e-12)
+    for col in ("kinetic_energy", "momentum_x", "momentum_y", "front_x"):
+        scale = np.max(np.abs(a[col]))
+        assert np.max(np.abs(b[col] - a[col])) <= 1e-6 * scale, col
+    s1 = json.loads((runs[1] / "summary.json").read_text())
+    s2 = json.loads((runs[2] / "summary.json").read_text())
+    assert s1["mpi_ranks"] == 1 and s2["mpi_ranks"] == 2
+    assert s2["particles"] == s1["particles"] == 1250
+    assert s2["steps"] == s1["steps"]
+    assert s2["metrics"]["front_x_m"] == pytest.approx(s1["metrics"]["front_x_m"], rel=1e-6)
+    f1 = np.array(s1["metrics"]["walls"]["tank"]["force_N"])
+    f2 = np.array(s2["metrics"]["walls"]["tank"]["force_N"])
+    assert np.max(np.abs(f2 - f1)) <= 1e-6 * np.max(np.abs(f1))
+
+
+def test_rank0_writes_every_particle(runs):
+    frames = outputs.read_pvd(runs[2] / "fluid.pvd")
+    assert len(frames) >= 9
+    last = outputs.read_vtk(frames[-1][1])
+    assert last["points"].shape[0] == 1250
+    ref = outputs.read_vtk(outputs.read_pvd(runs[1] / "fluid.pvd")[-1][1])
+    # same particle set (order differs): compare the sorted coordinates
+    a = np.sort(ref["points"][:, 0])
+    b = np.sort(last["points"][:, 0])
+    assert np.max(np.abs(a - b)) < 1e-6
+
+
+def test_bodies_under_mpirun_are_refused_with_a_message(sph_ale_exe, repo_root, tmp_path):
+    exe, env = mpirun()
+    cmd = [exe, "-np", "2", str(sph_ale_exe), "run", str(repo_root / "examples/bouncing_sphere/bouncing_sphere.toml"),
+           "--out", str(tmp_path / "o"), "--set", "numerics.t_end=0.01"]
+    cp = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=env)
+    assert cp.returncode != 0
+    assert "rigid bodies under mpirun are not supported yet" in cp.stderr
+    assert not (tmp_path / "o" / "summary.json").exists()
