@@ -67,15 +67,19 @@ void BodiesRun::attach(sph_ale::Solver& solver) {
 
 void BodiesRun::open(const std::string& dir) {
   csv_.clear();
+  // dir "" (MPI ranks other than 0): streams that are never opened, whose writes do nothing
+  auto stream = [&](const std::string& file) {
+    return dir.empty() ? std::make_unique<std::ofstream>() : std::make_unique<std::ofstream>(dir + "/" + file);
+  };
   for (const RigidBody& b : system_->bodies()) {
-    auto f = std::make_unique<std::ofstream>(dir + "/body_" + b.name() + ".csv");
+    auto f = stream("body_" + b.name() + ".csv");
     f->precision(12);
     *f << "t,x,y,z,qw,qx,qy,qz,angle_deg,vx,vy,vz,wx,wy,wz,fluid_fx,fluid_fy,fluid_fz,"
           "fluid_tx,fluid_ty,fluid_tz,contact_jx,contact_jy,contact_jz,contact_fx,contact_fy,"
           "contact_fz\n";
     csv_.push_back(std::move(f));
   }
-  contacts_csv_ = std::make_unique<std::ofstream>(dir + "/contacts.csv");
+  contacts_csv_ = stream("contacts.csv");
   contacts_csv_->precision(12);
   *contacts_csv_ << "t_impact,body,other,approach_speed,normal_impulse\n";
 }

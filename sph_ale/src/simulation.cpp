@@ -62,11 +62,11 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   const SimConfig& cfg = solver.config();
   const int dim = cfg.dimension;
 
-  // under mpirun: a regular grid of boxes over the domain, one per rank; rank 0 writes
+  // under mpirun: a regular grid of boxes over the domain, one per rank; rank 0 writes.
+  // Bodies (the extension) are replicated on every rank: the element pressures are summed
+  // over the ranks, so every rank computes the same loads and moves them the same way.
   std::unique_ptr<DomainDecomposition> decomp;
   if (mpi_launched()) {
-    if (ext)
-      throw std::invalid_argument("rigid bodies under mpirun are not supported yet; run the scene on one rank");
     decomp = std::make_unique<DomainDecomposition>(
         MPI_COMM_WORLD, dim, DomainDecomposition::regular_grid(MPI_COMM_WORLD, dim, cfg.domain_min, cfg.domain_max),
         solver.kernel().support());
@@ -95,7 +95,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   for (const auto& p : cfg.probes) probe_cols.push_back(p.name);
   CsvSeries probes_csv(dir + "/probes.csv", probe_cols, writer);
   PvdSeries fluid_pvd(dir, "fluid", "vtu"), walls_pvd(dir, "walls", "vtp");
-  if (ext) ext->open(dir);
+  if (ext) ext->open(writer ? dir : std::string());
 
   solver.evaluate(motion);
   const FluidTotals initial = solver.totals();

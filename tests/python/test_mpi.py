@@ -7,7 +7,7 @@ on 1 and on 2 ranks. The two runs differ only in the order of floating-point sum
 fluxes across the cut are evaluated on both sides, element pressures summed over ranks),
 so they agree to round-off growing through the run; stated tolerance: totals and front
 within 1e-6 relative (measured ~1e-9 at 0.6 s), mass exactly to 1e-12, every VTK frame
-with all 1250 particles on rank 0's output.
+with all 1250 particles on rank 0's output. And a rigid body on the cut between the boxes.
 """
 import json
 import os
@@ -84,11 +84,26 @@ def test_rank0_writes_every_particle(runs):
     assert np.max(np.abs(a - b)) < 1e-6
 
 
-def test_bodies_under_mpirun_are_refused_with_a_message(sph_ale_exe, repo_root, tmp_path):
+def test_a_body_on_the_cut_moves_the_same_on_two_ranks(sph_ale_exe, repo_root, tmp_path):
+    """Bodies are replicated on every rank (the element pressures are summed over the
+    ranks): the falling disk of examples/liggghts_falling_disk, released on the cut
+    x = 0.5 m between the two boxes, follows the one-rank trajectory to round-off
+    (stated tolerance 1e-8 m; measured 2e-14 m at 0.3 s, also on 3 ranks)."""
     exe, env = mpirun()
-    cmd = [exe, "-np", "2", str(sph_ale_exe), "run", str(repo_root / "examples/bouncing_sphere/bouncing_sphere.toml"),
-           "--out", str(tmp_path / "o"), "--set", "numerics.t_end=0.01"]
-    cp = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=env)
-    assert cp.returncode != 0
-    assert "rigid bodies under mpirun are not supported yet" in cp.stderr
-    assert not (tmp_path / "o" / "summary.json").exists()
+    scene = repo_root / "examples/liggghts_falling_disk/water.toml"
+    sets = ["numerics.t_end=0.2", "numerics.threads=1", "body.0.type=circle", "body.0.radius=0.05",
+            "body.0.position=[0.5,0.7]", "body.0.density=1500", "body.0.name=disk", "output.vtk=false"]
+    traj = {}
+    for ranks in (1, 2):
+        out = tmp_path / f"np{ranks}"
+        cmd = [exe, "-np", str(ranks), str(sph_ale_exe), "run", str(scene), "--out", str(out)]
+        for s_ in sets:
+            cmd += ["--set", s_]
+        cp = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
+        assert cp.returncode == 0, cp.stdout + cp.stderr
+        traj[ranks] = outputs.read_csv(out / "body_disk.csv")
+    assert not (tmp_path / "np2" / "body_disk.csv").read_text() == ""
+    assert len(traj[1]["t"]) == len(traj[2]["t"])
+    assert traj[1]["y"][-1] < 0.62  # it fell into the water
+    for col in ("x", "y", "vx", "vy"):
+        assert np.max(np.abs(traj[2][col] - traj[1][col])) < 1e-8, col

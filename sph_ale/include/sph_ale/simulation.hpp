@@ -21,6 +21,8 @@ class RunExtension {
   virtual void attach(Solver& solver) = 0;
   virtual BoundaryMotion* motion() = 0;
   // Output files in dir, written at the start (open), after every step and per frame.
+  // Under MPI every rank runs the extension (its state is replicated) and only rank 0
+  // writes: the others get open("") and must then write nothing.
   virtual void open(const std::string& dir) = 0;
   virtual void after_step(const Solver& solver) = 0;
   virtual void write_frame(const Solver& solver, const std::string& dir, bool vtk) = 0;
