@@ -118,7 +118,8 @@ def main():
         a1.set(xlabel="t (s)", ylabel="vertical contact force (N)", ylim=(0, None))
         for x in (a0, a1):
             x.grid(alpha=0.3)
-            x.legend(fontsize=7)
+            if x.get_legend_handles_labels()[0]:
+                x.legend(fontsize=7)
     fig.tight_layout()
     a.png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(a.png, dpi=110)

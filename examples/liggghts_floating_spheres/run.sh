@@ -8,7 +8,12 @@
 #       OUT defaults to out/liggghts_floating_spheres, DX to 0.05 (the CI resolution).
 #   Environment: TEND (simulated time, default 2.5 s), JOBS (runs at a time, default 1;
 #   with JOBS > 1 each run's fluid gets one thread), RHOS (default "500 920 2000"),
-#   PNG (figure, default docs/floating_spheres.png), EXTRA (more "-var NAME VALUE" words).
+#   PNG (figure, default docs/floating_spheres.png), EXTRA (more "-var NAME VALUE" words),
+#   RELEASE: "surface" (default: every sphere starts with its bottom at the still surface)
+#   or "archimedes" (a floating sphere starts with its centre at its Archimedes equilibrium
+#   below the still level, gap = -draft; the fluid inside it is removed at the start, so
+#   it settles within a fraction of a second instead of oscillating for seconds at fine
+#   dx; the heavy sphere still starts at the surface).
 #
 # Each run is, in OUT/dx<DX>/rho<RHO>/ as working directory,
 #   liggghts-sph -in in.floating -var out DIR -var rho RHO -var dx DX -var tend TEND \
@@ -28,6 +33,7 @@ TEND="${TEND:-2.5}"
 JOBS="${JOBS:-1}"
 RHOS="${RHOS:-500 920 2000}"
 PNG="${PNG:-docs/floating_spheres.png}"
+RELEASE="${RELEASE:-surface}"
 PY=python3
 [ -x .venv/bin/python ] && PY=.venv/bin/python
 EXE="${LIGGGHTS_EXE:-build/bin/liggghts-sph}"
@@ -43,9 +49,13 @@ run_one() {  # dx rho
   dir="$(realpath -m "$OUT/dx$dx/rho$rho")"
   mkdir -p "$dir"
   every=$($PY -c "import math; dt=0.6*1.5*$dx/(20*math.sqrt(9.81*$H)+1.0); print(max(1, int(dt/($TC/50))))")
+  local gap=0.0
+  if [ "$RELEASE" = archimedes ]; then
+    gap=$(PYTHONPATH=python $PY -c "from sph_post import floating as f; s=$rho/1000.0; print(-f.archimedes_draft($D/2, s) if s < 1 else 0.0)")
+  fi
   t0=$(date +%s.%N)
   (cd "$dir" && "$EXE" -in "$ROOT/$HERE/in.floating" -var out "$dir" -var rho "$rho" -var dx "$dx" \
-      -var tend "$TEND" -var every "$every" -var L $L -var H $H -var d $D -var tc $TC -var threads $threads \
+      -var tend "$TEND" -var every "$every" -var L $L -var H $H -var d $D -var tc $TC -var threads $threads -var gap "$gap" \
       -var scene "$ROOT/$HERE/water.toml" -var plate "$ROOT/$HERE/plate.stl" ${EXTRA:-} \
       -log "$dir/log.liggghts" -screen "$dir/screen.txt" > "$dir/stdout.txt" 2>&1) || rc=$?
   t1=$(date +%s.%N)
@@ -54,7 +64,7 @@ run_one() {  # dx rho
     tail -20 "$dir/screen.txt" >&2
     return 1
   fi
-  $PY -c "import json,sys; json.dump(dict(rho=$rho, dx=$dx, tend=$TEND, every=$every, L=$L, H=$H, d=$D, tc=$TC,
+  $PY -c "import json,sys; json.dump(dict(rho=$rho, dx=$dx, tend=$TEND, release='$RELEASE', gap=$gap, every=$every, L=$L, H=$H, d=$D, tc=$TC,
 threads=$threads, jobs=$JOBS, wall_s=$t1-$t0), open('$dir/run.json','w'), indent=1)"
   echo "dx $dx rho $rho: every $every, wall $(printf '%.0f' "$($PY -c "print($t1-$t0)")") s"
 }

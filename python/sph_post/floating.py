@@ -17,6 +17,8 @@ weight     must carry when the sphere rests on it (``submerged_weight``).
 """
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 
@@ -53,10 +55,12 @@ def submerged_volume(r: float, density_ratio: float) -> float:
 
 
 def expected_level(still_depth: float, tank_area: float, r: float, density_ratio: float,
-                   bottom: float = 0.0) -> float:
+                   bottom: float = 0.0, removed_volume: float = 0.0) -> float:
     """The free surface after the sphere came to rest: the still level raised by the
-    submerged volume over the tank area (the fluid volume conserved)."""
-    return bottom + still_depth + submerged_volume(r, density_ratio) / tank_area
+    submerged volume over the tank area (the fluid volume conserved), less the fluid
+    removed at the start (a sphere created inside the water takes the particles within
+    dx / 2 of it out of the fluid)."""
+    return bottom + still_depth + (submerged_volume(r, density_ratio) - removed_volume) / tank_area
 
 
 def submerged_weight(r: float, rho_s: float, rho_w: float = 1000.0, g: float = 9.81) -> float:
@@ -164,7 +168,8 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
     level       free surface far from the sphere (surface_level, columns farther than
                 exclude_radius, default r + 1.5 dx, from the centre), mean over the fluid
                 frames of the window; level_std the spread of the frame means;
-                level_expected = expected_level()
+                level_expected = expected_level(), less the particles removed inside the
+                sphere at the start (summary.json, dx^3 each)
     draft       draft_error() against the measured level, and draft_vs_expected_level
     fluid_fz    vertical fluid force on the sphere: mean (and std) over the window's frames
                 of the sum of its surface-element forces (walls_*.vtp)
@@ -176,7 +181,11 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
     """
     from .outputs import read_pvd, read_vtk
 
+    import json
+
     s = rho_s / rho_w
+    summary = json.loads((Path(out_dir) / "summary.json").read_text())
+    removed = int(summary["metrics"].get("fluid_particles_removed_inside_bodies", 0))
     sph = _read_sphere_csv(out_dir)
     t = sph["t"]
     m = window(t, t_from)
@@ -204,7 +213,8 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
         "rho_s": rho_s, "density_ratio": s, "dx": dx, "t_from": t_from, "t_end": float(t[-1]),
         "z": zs,
         "level": level, "level_std": float(np.std(levels)), "frames": len(levels),
-        "level_expected": expected_level(still_depth, tank * tank, r, s),
+        "level_expected": expected_level(still_depth, tank * tank, r, s, removed_volume=removed * dx ** 3),
+        "particles_removed": removed,
         "fluid_fz": float(np.mean(forces)), "fluid_fz_std": float(np.std(forces)),
         "contact_fz": float(sph["contact_fz"][m].mean()), "contact_fz_std": float(sph["contact_fz"][m].std()),
         "contact_fz_min": float(sph["contact_fz"][m].min()),
