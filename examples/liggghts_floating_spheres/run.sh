@@ -45,7 +45,7 @@ threads=0
 
 run_one() {  # dx rho
   local dx=$1 rho=$2
-  local dir every t0 t1 rc=0
+  local dir every wall user sys rc=0
   dir="$(realpath -m "$OUT/dx$dx/rho$rho")"
   mkdir -p "$dir"
   every=$($PY -c "import math; dt=0.6*1.5*$dx/(20*math.sqrt(9.81*$H)+1.0); print(max(1, int(dt/($TC/50))))")
@@ -53,20 +53,20 @@ run_one() {  # dx rho
   if [ "$RELEASE" = archimedes ]; then
     gap=$(PYTHONPATH=python $PY -c "from sph_post import floating as f; s=$rho/1000.0; print(-f.archimedes_draft($D/2, s) if s < 1 else 0.0)")
   fi
-  t0=$(date +%s.%N)
-  (cd "$dir" && "$EXE" -in "$ROOT/$HERE/in.floating" -var out "$dir" -var rho "$rho" -var dx "$dx" \
+  local TIMEFORMAT='%R %U %S'
+  { time (cd "$dir" && "$EXE" -in "$ROOT/$HERE/in.floating" -var out "$dir" -var rho "$rho" -var dx "$dx" \
       -var tend "$TEND" -var every "$every" -var L $L -var H $H -var d $D -var tc $TC -var threads $threads -var gap "$gap" \
       -var scene "$ROOT/$HERE/water.toml" -var plate "$ROOT/$HERE/plate.stl" ${EXTRA:-} \
-      -log "$dir/log.liggghts" -screen "$dir/screen.txt" > "$dir/stdout.txt" 2>&1) || rc=$?
-  t1=$(date +%s.%N)
+      -log "$dir/log.liggghts" -screen "$dir/screen.txt" > "$dir/stdout.txt" 2>&1) || rc=$? ; } 2> "$dir/time.txt"
+  read -r wall user sys < "$dir/time.txt"
   if [ $rc -ne 0 ] || grep -q ERROR "$dir/log.liggghts" "$dir/screen.txt"; then
     echo "run dx $dx rho $rho failed (exit $rc):" >&2
     tail -20 "$dir/screen.txt" >&2
     return 1
   fi
   $PY -c "import json,sys; json.dump(dict(rho=$rho, dx=$dx, tend=$TEND, release='$RELEASE', gap=$gap, every=$every, L=$L, H=$H, d=$D, tc=$TC,
-threads=$threads, jobs=$JOBS, wall_s=$t1-$t0), open('$dir/run.json','w'), indent=1)"
-  echo "dx $dx rho $rho: every $every, wall $(printf '%.0f' "$($PY -c "print($t1-$t0)")") s"
+threads=$threads, jobs=$JOBS, wall_s=$wall, cpu_s=$user+$sys), open('$dir/run.json','w'), indent=1)"
+  echo "dx $dx rho $rho: every $every, wall $wall s, cpu $user s"
 }
 
 outs=()
