@@ -362,6 +362,9 @@ void FixSphAle::write_frame() {
 }
 
 void FixSphAle::post_run() {
+  // the fluid catches up with the DEM's end time (and sees atoms inserted since the last
+  // coupling), so that summary.json and a following run start from the same time
+  if (solver_ && solver_->time() < dem_time() - 1e-12 * std::max(1.0, dem_time())) couple();
   run_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start_).count();
   write_summary();
 }
@@ -415,6 +418,7 @@ void FixSphAle::write_summary() const {
         {"fluid_mass", tot.mass},
         {"fluid_particles_removed_inside_bodies", removed_inside_bodies_},
         {"wall_penetrations", solver_->wall_penetrations()},
+        {"wall_penetration_max_depth_m", solver_->wall_penetration_max_depth()},
         {"walls", walls},
         {"bodies", bodies}}},
   };
