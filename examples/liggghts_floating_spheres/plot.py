@@ -36,7 +36,8 @@ def load(out: Path, window: float):
         res = floating.analyse_run(d, float(meta["rho"]), r, float(meta["H"]), float(meta["L"]),
                                    float(meta["dx"]), sph["t"][-1] - window)
         summary = json.loads((d / "summary.json").read_text())
-        res.update({"wall_s": meta.get("wall_s", summary["wall_s"]), "particles": summary["particles"],
+        res.update({"wall_s": meta.get("wall_s", summary["wall_s"]), "cpu_s": meta.get("cpu_s"),
+                    "particles": summary["particles"], "release": meta.get("release", "surface"),
                     "fluid_steps": summary["steps"], "every": int(meta["every"]),
                     "particle_steps_per_s": summary["particle_steps_per_s"]})
         runs[int(float(meta["rho"]))] = (sph, res, meta)
@@ -115,11 +116,15 @@ def main():
         a0.plot([], [], "k:", lw=1.0, label="Archimedes, level from volume conservation")
         a0.set(xlabel="t (s)", ylabel="centre height z (m)",
                title=f"spheres d = {float(any_run['d']):g} m, dx = {dx:g} m (d/dx = {float(any_run['d']) / dx:.0f})")
-        a1.set(xlabel="t (s)", ylabel="vertical contact force (N)", ylim=(0, None))
-        for x in (a0, a1):
+        a1.set(xlabel="t (s)", ylabel="vertical contact force (N)")
+        heavy = [res for _, res, _ in runs.values() if res["density_ratio"] >= 1.0]
+        if heavy:  # the landing peak (up to 50 x the load) is cut off
+            a1.set_ylim(0.0, 2.5 * max(h["submerged_weight"] for h in heavy))
+        a0.set_ylim(0.0, None)
+        for x, loc in ((a0, "lower left"), (a1, "lower right")):
             x.grid(alpha=0.3)
             if x.get_legend_handles_labels()[0]:
-                x.legend(fontsize=7)
+                x.legend(fontsize=7, loc=loc)
     fig.tight_layout()
     a.png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(a.png, dpi=110)

@@ -70,10 +70,10 @@ def runs(liggghts_exe, tmp_path_factory):
 def test_runs_complete_without_blow_up(runs):
     for rho, r in runs.items():
         s = r["summary"]
-        # the fluid is advanced to the DEM time at every 12th DEM step (of 1e-4 s)
-        assert s["couplings"] == s["dem_steps"] // 12, rho
-        assert s["simulated_time_s"] == pytest.approx(s["couplings"] * 12 * 1e-4, rel=1e-9), rho
-        assert s["simulated_time_s"] > TEND - 12e-4, rho
+        # the fluid follows the DEM time, coupled every 12 DEM steps of 1e-4 s: it ends within
+        # one coupling interval of it
+        assert s["dem_steps"] == round(TEND / 1e-4), rho
+        assert TEND - 12e-4 - 1e-9 < s["simulated_time_s"] <= TEND + 1e-9, rho
         assert s["particles"] == 600, rho  # the sphere starts above the water: no particle removed
         assert np.all(np.isfinite(r["sphere"]["z"])), rho
 
