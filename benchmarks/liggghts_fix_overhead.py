@@ -30,14 +30,9 @@ def standalone(out, tend, dt):
 
 
 def through_fix(out, tend, dt, n):
-    out.mkdir(parents=True, exist_ok=True)
-    cmd = [str(ROOT / "build" / "bin" / "liggghts-sph"), "-in", str(Path(__file__).parent / "in.fix_overhead"),
-           "-var", "out", str(out), "-var", "scene", str(SCENE), "-var", "n", str(n),
-           "-var", "dt", str(dt), "-var", "tend", str(tend),
-           "-log", str(out / "log.liggghts"), "-screen", str(out / "screen.txt")]
-    cp = subprocess.run(cmd, cwd=out, capture_output=True, text=True)
-    if cp.returncode != 0:
-        raise RuntimeError((out / "log.liggghts").read_text(errors="replace")[-2000:])
+    variables = {"scene": SCENE, "n": n, "dt": dt, "tend": tend}
+    liggghts.run_liggghts(ROOT / "build" / "bin" / "liggghts-sph", Path(__file__).parent / "in.fix_overhead",
+                          out, variables, expect=("summary.json",), screen="screen.txt")
     return json.loads((out / "summary.json").read_text())
 
 

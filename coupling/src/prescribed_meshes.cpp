@@ -58,14 +58,16 @@ void PrescribedMeshes::place(Mesh& m, double t, sph_ale::SurfaceElements& el) co
       now[v] = m.start[k][v] + f * (m.end[k][v] - m.start[k][v]);
     }
     const Vec3 c = (now[1] - now[0]).cross(now[2] - now[0]);
+    const Vec3 normal = c.normalized();
     const std::size_t first = m.tri_first[k], count = m.tri_first[k + 1] - first;
+    const double area = 0.5 * c.norm() / double(count);
     for (std::size_t j = first; j < first + count; ++j) {
       const Element& q = m.elements[j];
       const std::size_t e = m.first + j;
       el.x[e] = now[0] + q.s * (now[1] - now[0]) + q.t * (now[2] - now[0]);
       el.u[e] = vel[0] + q.s * (vel[1] - vel[0]) + q.t * (vel[2] - vel[0]);
-      el.n[e] = c.normalized();
-      el.area[e] = 0.5 * c.norm() / double(count);
+      el.n[e] = normal;
+      el.area[e] = area;
     }
   }
 }

@@ -54,18 +54,16 @@ FixSphAle::FixSphAle(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
     error->all(FLERR, e.what());
   }
   if (comm->nprocs > 1)
-    error->all(FLERR, "fix sph/ale: runs on one MPI rank so far (the fluid's domain "
-                      "decomposition is not implemented); run without mpirun or with -np 1");
+    fail("runs on one MPI rank so far (the fluid's domain decomposition is not used by the fix "
+         "yet); run without mpirun or with -np 1");
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
-    error->all(FLERR, "fix sph/ale: needs an atom style with radius, rmass, omega and torque "
-                      "(atom_style granular or sphere)");
+    fail("needs an atom style with radius, rmass, omega and torque (atom_style granular or sphere)");
   dim_ = domain->dimension;
   // created now, so that later commands of the script (fix print, dumps) may write there
   std::error_code ec;
   std::filesystem::create_directories(settings_.out_dir, ec);
   if (ec)
-    error->all(FLERR, ("fix sph/ale: keyword 'out': cannot create directory '" + settings_.out_dir +
-                       "': " + ec.message()).c_str());
+    fail("keyword 'out': cannot create directory '" + settings_.out_dir + "': " + ec.message());
 }
 
 FixSphAle::~FixSphAle() = default;
@@ -73,10 +71,7 @@ FixSphAle::~FixSphAle() = default;
 int FixSphAle::setmask() { return FixConst::POST_FORCE; }
 
 void FixSphAle::fail(const std::string& message) {
-  // messages of the scene reader already name their source ("fix sph/ale: override ...")
-  const std::string doubled = "fix sph/ale: fix sph/ale: ";
-  const std::string m = message.rfind(doubled, 0) == 0 ? message.substr(doubled.size() - 13) : message;
-  error->all(FLERR, m.c_str());
+  error->all(FLERR, ("fix sph/ale: " + message).c_str());
   std::exit(1);  // error->all does not return; it is not declared [[noreturn]]
 }
 
@@ -92,9 +87,9 @@ double FixSphAle::dem_time() const { return update->get_cur_time(); }
 void FixSphAle::init() {
   for (const MeshWallArg& w : settings_.walls) {
     Fix* f = modify->find_fix_id(w.mesh_id.c_str());
-    if (!f) fail("fix sph/ale: wall '" + w.mesh_id + "': no fix with this ID");
+    if (!f) fail("wall '" + w.mesh_id + "': no fix with this ID");
     if (!dynamic_cast<FixMeshSurface*>(f))
-      fail("fix sph/ale: wall '" + w.mesh_id + "' is a fix " + f->style + ", not a fix mesh/surface");
+      fail("wall '" + w.mesh_id + "' is a fix " + f->style + ", not a fix mesh/surface");
   }
 }
 
@@ -122,7 +117,7 @@ sph_ale::SimConfig FixSphAle::fluid_config() {
   base.insert(base.end(), settings_.overrides.begin(), settings_.overrides.end());
   auto parse = [&](const std::vector<std::string>& ov) {
     return settings_.scene_file.empty()
-               ? sph_ale::scene::parse_scene_string("", ov, ".", "fix sph/ale")
+               ? sph_ale::scene::parse_scene_string("", ov, ".", "keywords")
                : sph_ale::scene::load_scene(settings_.scene_file, ov);
   };
   // blocks given as keywords come after the scene file's own
@@ -142,15 +137,15 @@ sph_ale::SimConfig FixSphAle::fluid_config() {
     ov.push_back(p + ".max=" + vec_toml(Vec3(b[1], b[3], b[5]), dim_));
   }
   if (settings_.scene_file.empty() && settings_.blocks.empty())
-    fail("fix sph/ale: no fluid: give 'block xlo xhi ylo yhi zlo zhi' or a 'scene' file with [[fluid_block]]");
+    fail("no fluid: give 'block xlo xhi ylo yhi zlo zhi' or a 'scene' file with [[fluid_block]]");
   sph_ale::scene::Scene scene;
   try {
     scene = parse(ov);
   } catch (const std::exception& e) {
-    fail(std::string("fix sph/ale: ") + e.what());
+    fail(e.what());
   }
   if (!scene.bodies.bodies.empty())
-    fail("fix sph/ale: the scene has [[body]] entries; with LIGGGHTS the bodies are the atoms of "
+    fail("the scene has [[body]] entries; with LIGGGHTS the bodies are the atoms of "
          "the fix's group");
   sph_ale::SimConfig cfg = scene;
   // LIGGGHTS (as LAMMPS) sets the OpenMP threads to 1 unless OMP_NUM_THREADS is set; the
@@ -166,7 +161,7 @@ sph_ale::SimConfig FixSphAle::fluid_config() {
 std::vector<coupling::Triangle> FixSphAle::mesh_triangles(std::size_t k) {
   const MeshWallArg& w = settings_.walls[k];
   auto* fm = static_cast<FixMeshSurface*>(modify->find_fix_id(w.mesh_id.c_str()));
-  if (!fm) fail("fix sph/ale: wall '" + w.mesh_id + "' no longer exists");
+  if (!fm) fail("wall '" + w.mesh_id + "' no longer exists");
   TriMesh* mesh = fm->triMesh();
   std::vector<coupling::Triangle> tris(mesh->sizeLocal());
   for (int i = 0; i < mesh->sizeLocal(); ++i) {
@@ -183,7 +178,7 @@ std::vector<coupling::Triangle> FixSphAle::mesh_triangles(std::size_t k) {
 void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
   for (std::size_t k = 0; k < settings_.walls.size(); ++k) {
     const MeshWallArg& w = settings_.walls[k];
-    if (dim_ != 3) fail("fix sph/ale: wall '" + w.mesh_id + "': mesh walls need dimension 3");
+    if (dim_ != 3) fail("wall '" + w.mesh_id + "': mesh walls need dimension 3");
     auto* fm = static_cast<FixMeshSurface*>(modify->find_fix_id(w.mesh_id.c_str()));
     mesh_moving_.push_back(fm->triMesh()->isMoving());
     meshes_.add(elements, w.mesh_id, mesh_triangles(k), config_.dx);
@@ -214,7 +209,7 @@ std::vector<Kinematics> FixSphAle::sync_bodies() {
       const double r = atom->radius[i];
       if (2.0 * r < 2.0 * config_.dx) {
         std::ostringstream m;
-        m << "fix sph/ale: atom " << tag << " has diameter " << 2 * r << " m, less than 2 dx = "
+        m << "atom " << tag << " has diameter " << 2 * r << " m, less than 2 dx = "
           << 2 * config_.dx << " m: too small for the fluid to resolve (refine dx)";
         fail(m.str());
       }
@@ -255,22 +250,18 @@ void FixSphAle::build_fluid() {
   try {
     solver_ = std::make_unique<sph_ale::Solver>(config_);
   } catch (const std::exception& e) {
-    fail(std::string("fix sph/ale: ") + e.what());
+    fail(e.what());
   }
   add_mesh_walls(solver_->elements());
-  const std::vector<Kinematics> now = sync_bodies();
-  const double t = dem_time();
+  sync_bodies();
   motion_.add(&meshes_);
   motion_.add(&bodies_);
   solver_->evaluate(&motion_);
   for (std::size_t k = 0; k < bodies_.size(); ++k) loads_[k] = {};
-  namespace fs = std::filesystem;
-  fs::create_directories(config_.out_dir);
-  fs::remove(config_.out_dir + "/summary.json");
+  std::filesystem::remove(config_.out_dir + "/summary.json");  // the directory exists (constructor)
   fluid_pvd_ = std::make_unique<sph_ale::PvdSeries>(config_.out_dir, "fluid", "vtu");
   walls_pvd_ = std::make_unique<sph_ale::PvdSeries>(config_.out_dir, "walls", "vtp");
-  next_frame_time_ = t;
-  (void)now;
+  next_frame_time_ = dem_time();
   char line[512];
   std::snprintf(line, sizeof line,
                  "fix sph/ale: %zu fluid particles (dx %g m, c0 %g m/s, gravity %g %g %g m/s^2), %zu surface elements, "
@@ -308,7 +299,7 @@ void FixSphAle::couple() {
       solver_->restore_step_start(&motion_);
       sph_ale::write_particles_vtu(config_.out_dir + "/blowup_last_good.vtu", solver_->particles());
       write_summary();
-      fail("fix sph/ale: fluid " + bad->message + " (LIGGGHTS step " +
+      fail("fluid " + bad->message + " (LIGGGHTS step " +
            std::to_string(update->ntimestep) + "); last good state in " + config_.out_dir +
            "/blowup_last_good.vtu");
     }

@@ -12,13 +12,12 @@ Checks, with their tolerances:
 (stock LIGGGHTS 3.8 segfaults in fix mesh/surface with -screen none: the screen goes to a file)
 """
 import json
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from sph_post import outputs
+from sph_post import liggghts, outputs
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "liggghts_moving_mesh"
 VZ, STEPS, DT = 0.05, 1000, 5e-4
@@ -27,12 +26,9 @@ VZ, STEPS, DT = 0.05, 1000, 5e-4
 @pytest.fixture(scope="module")
 def piston(liggghts_exe, tmp_path_factory):
     out = tmp_path_factory.mktemp("piston")
-    cmd = [str(liggghts_exe), "-in", str(EXAMPLE / "in.piston"), "-var", "out", str(out),
-           "-var", "vz", str(VZ), "-var", "steps", str(STEPS), "-var", "stl", str(EXAMPLE / "plate.stl"),
-           "-log", str(out / "log.liggghts"), "-screen", str(out / "screen.txt")]
-    cp = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=600)
-    log = (out / "log.liggghts").read_text()
-    assert cp.returncode == 0 and "ERROR" not in log, log[-3000:] + cp.stderr
+    liggghts.run_liggghts(liggghts_exe, EXAMPLE / "in.piston", out,
+                          {"vz": VZ, "steps": STEPS, "stl": EXAMPLE / "plate.stl"},
+                          expect=("summary.json", "mesh_plate.csv"), timeout=600, screen="screen.txt")
     return out
 
 

@@ -10,6 +10,7 @@
 #include "coupling/shape.hpp"
 #include "sph_ale/rk3.hpp"
 #include "sph_ale/solver.hpp"
+#include "tank_recorder.hpp"
 
 using namespace coupling;
 using sph_ale::SimConfig;
@@ -116,33 +117,6 @@ TEST(RigidBody, LocksHoldTheirVelocity) {
 // changes by the gravity impulse plus the impulse of the tank walls on the fluid (RK3
 // weighted over the stages, as the solver integrates it). With the exactly conservative
 // boundary form (wall renormalisation off) the balance holds to round-off.
-namespace {
-
-class TankRecorder : public sph_ale::BoundaryMotion {
- public:
-  explicit TankRecorder(BodySystem& s) : s_(s) {}
-  Vec3 tank_impulse = Vec3::Zero();
-  void set_stage(double t, int st, sph_ale::SurfaceElements& e) override { s_.set_stage(t, st, e); }
-  void stage_loads(double t, int st, const sph_ale::SurfaceElements& e) override {
-    f_ = e.owner_forces()[0];
-    s_.stage_loads(t, st, e);
-  }
-  void advance_stage(int st, double dt) override {
-    static constexpr double w[3] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
-    tank_impulse += dt * w[st] * f_;
-    s_.advance_stage(st, dt);
-  }
-  void end_step(double t, double dt, sph_ale::SurfaceElements& e) override { s_.end_step(t, dt, e); }
-  void restore_step_start(sph_ale::SurfaceElements& e) override { s_.restore_step_start(e); }
-  double max_element_speed() const override { return s_.max_element_speed(); }
-
- private:
-  BodySystem& s_;
-  Vec3 f_ = Vec3::Zero();
-};
-
-}  // namespace
-
 TEST(Coupling, FluidPlusBodyMomentumChangesOnlyByGravityAndWalls) {
   SimConfig c;
   c.dimension = 2;

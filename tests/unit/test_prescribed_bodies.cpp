@@ -6,36 +6,9 @@
 
 #include "coupling/prescribed_bodies.hpp"
 #include "sph_ale/solver.hpp"
+#include "tank_recorder.hpp"
 
 using namespace coupling;
-
-namespace {
-
-// Records the RK3-weighted impulse of the tank (owner 0) on the fluid.
-class TankRecorder : public sph_ale::BoundaryMotion {
- public:
-  explicit TankRecorder(PrescribedBodies& b) : b_(b) {}
-  Vec3 tank_impulse = Vec3::Zero();
-  void set_stage(double t, int st, sph_ale::SurfaceElements& e) override { b_.set_stage(t, st, e); }
-  void stage_loads(double t, int st, const sph_ale::SurfaceElements& e) override {
-    f_ = e.owner_forces()[0];
-    b_.stage_loads(t, st, e);
-  }
-  void advance_stage(int st, double dt) override {
-    static constexpr double w[3] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
-    tank_impulse += dt * w[st] * f_;
-    b_.advance_stage(st, dt);
-  }
-  void end_step(double t, double dt, sph_ale::SurfaceElements& e) override { b_.end_step(t, dt, e); }
-  void restore_step_start(sph_ale::SurfaceElements& e) override { b_.restore_step_start(e); }
-  double max_element_speed() const override { return b_.max_element_speed(); }
-
- private:
-  PrescribedBodies& b_;
-  Vec3 f_ = Vec3::Zero();
-};
-
-}  // namespace
 
 TEST(PrescribedBodies, MeanLoadIsTheFluidsMomentumLoss) {
   sph_ale::SimConfig c;
