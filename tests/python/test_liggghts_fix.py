@@ -92,9 +92,10 @@ def test_preload_library_gives_the_stock_liggghts_the_fix(repo_root, tmp_path):
            "-var", "scene", str(EXAMPLE / "water.toml"), "-var", "tend", "0.002",
            "-log", str(out / "log.liggghts"), "-screen", "none"]
     cp = subprocess.run(cmd, cwd=out, env=env, capture_output=True, text=True, timeout=120)
-    log = (out / "log.liggghts").read_text()
+    log = (out / "log.liggghts").read_text(errors="replace")
     assert cp.returncode == 0 and "ERROR" not in log, log[-2000:] + cp.stderr
     assert (out / "summary.json").is_file()
     # and without the preload the stock executable does not know the style
     cp = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=120)
-    assert "Invalid fix style" in (out / "log.liggghts").read_text() + cp.stdout + cp.stderr
+    # LIGGGHTS may write stray bytes after its error message: read leniently
+    assert "Invalid fix style" in (out / "log.liggghts").read_text(errors="replace") + cp.stdout + cp.stderr

@@ -43,7 +43,7 @@ def _run(liggghts_exe, script, out: Path, tend):
     t0 = time.monotonic()
     cp = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=900)
     wall = time.monotonic() - t0
-    log = (out / "log.liggghts").read_text()
+    log = (out / "log.liggghts").read_text(errors="replace")
     assert cp.returncode == 0 and "ERROR" not in log, log[-3000:] + cp.stderr[-2000:]
     print(f"{script}: {wall:.1f} s wall")
     return log
