@@ -31,6 +31,11 @@ void BodySurfaces::place(std::size_t body, const Kinematics& k, sph_ale::Surface
   }
 }
 
+void BodySurfaces::restore_areas(std::size_t body, sph_ale::SurfaceElements& e) const {
+  const Range& r = ranges_[body];
+  for (std::size_t j = 0; j < r.count; ++j) e.area[r.first + j] = r.patches[j].area;
+}
+
 BodyLoad BodySurfaces::load(std::size_t body, const Vec3& centre, const sph_ale::SurfaceElements& e) const {
   const Range& r = ranges_[body];
   BodyLoad l;

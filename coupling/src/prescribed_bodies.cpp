@@ -31,6 +31,16 @@ void PrescribedBodies::deactivate(std::size_t body, sph_ale::SurfaceElements& el
   }
 }
 
+void PrescribedBodies::reactivate(std::size_t body, sph_ale::SurfaceElements& elements, const Kinematics& k) {
+  Body& b = bodies_[body];
+  b.active = true;
+  b.start = b.end = b.now = k;
+  b.start.v = b.end.v = b.now.v = Vec3::Zero();
+  b.impulse = b.step_impulse = BodyLoad{};
+  surfaces_.restore_areas(body, elements);
+  surfaces_.place(body, b.now, elements);
+}
+
 void PrescribedBodies::begin_interval(double t0, double t1, const std::vector<Kinematics>& end,
                                       sph_ale::SurfaceElements& elements) {
   if (!(t1 > t0)) throw std::invalid_argument("coupling interval must have t1 > t0");

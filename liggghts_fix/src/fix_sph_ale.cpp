@@ -1,6 +1,8 @@
 #include "fix_sph_ale.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <cstdio>
 #include <cstring>
@@ -9,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <omp.h>
 #include <sstream>
+#include <unordered_set>
 
 #include "atom.h"
 #include "comm.h"
@@ -17,6 +20,7 @@
 #include "fix_gravity.h"
 #include "fix_mesh_surface.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "scene.hpp"
 #include "sph_ale/wall_geometry.hpp"
 #include "tri_mesh.h"
@@ -39,6 +43,18 @@ std::string vec_toml(const Vec3& v, int dim) {
   return s.str();
 }
 
+// Sorts rows of `width` doubles by their first value (a tag or triangle id).
+void sort_rows(std::vector<double>& rows, std::size_t width) {
+  const std::size_t n = rows.size() / width;
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return rows[a * width] < rows[b * width]; });
+  std::vector<double> sorted;
+  sorted.reserve(rows.size());
+  for (std::size_t i : order) sorted.insert(sorted.end(), rows.begin() + i * width, rows.begin() + (i + 1) * width);
+  rows = std::move(sorted);
+}
+
 std::vector<std::string> words(int narg, char** arg) {
   std::vector<std::string> w;
   for (int i = 3; i < narg; ++i) w.emplace_back(arg[i]);
@@ -53,9 +69,6 @@ FixSphAle::FixSphAle(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
   } catch (const std::exception& e) {
     error->all(FLERR, e.what());
   }
-  if (comm->nprocs > 1)
-    fail("runs on one MPI rank so far (the fluid's domain decomposition is not used by the fix "
-         "yet); run without mpirun or with -np 1");
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     fail("needs an atom style with radius, rmass, omega and torque (atom_style granular or sphere)");
   dim_ = domain->dimension;
@@ -68,11 +81,20 @@ FixSphAle::FixSphAle(LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
 
 FixSphAle::~FixSphAle() = default;
 
-int FixSphAle::setmask() { return FixConst::POST_FORCE; }
+// PRE_EXCHANGE only for setup_pre_exchange (the ghost cutoff is set before LIGGGHTS
+// builds its ghost atoms); pre_exchange itself does nothing.
+int FixSphAle::setmask() { return FixConst::POST_FORCE | FixConst::PRE_EXCHANGE; }
 
 void FixSphAle::fail(const std::string& message) {
   error->all(FLERR, ("fix sph/ale: " + message).c_str());
   std::exit(1);  // error->all does not return; it is not declared [[noreturn]]
+}
+
+// For a problem only some ranks see (an atom of their own): error->all would wait for
+// the others forever.
+void FixSphAle::fail_local(const std::string& message) {
+  error->one(FLERR, ("fix sph/ale: " + message).c_str());
+  std::exit(1);
 }
 
 // A message on the screen and in the log, as LIGGGHTS writes its own.
@@ -150,10 +172,27 @@ sph_ale::SimConfig FixSphAle::fluid_config() {
   sph_ale::SimConfig cfg = scene;
   // LIGGGHTS (as LAMMPS) sets the OpenMP threads to 1 unless OMP_NUM_THREADS is set; the
   // fluid then uses every core of this (single-rank) run unless numerics.threads says
-  if (cfg.threads == 0 && !std::getenv("OMP_NUM_THREADS")) cfg.threads = omp_get_num_procs();
+  // (under mpirun: the cores shared among the ranks, as if all ran on this machine)
+  if (cfg.threads == 0 && !std::getenv("OMP_NUM_THREADS"))
+    cfg.threads = std::max(1, omp_get_num_procs() / comm->nprocs);
   cfg.out_dir = settings_.out_dir;
   cfg.progress = false;
   return cfg;
+}
+
+// Every rank's values concatenated on every rank, in rank order (set-up only).
+std::vector<double> FixSphAle::all_ranks_rows(const std::vector<double>& mine) const {
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  int total = 0;
+  for (int r = 0; r < comm->nprocs; ++r) {
+    displs[r] = total;
+    total += counts[r];
+  }
+  std::vector<double> all(total);
+  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, world);
+  return all;
 }
 
 // The triangles of a LIGGGHTS mesh now (this rank's, which is all of them on one rank),
@@ -163,8 +202,9 @@ std::vector<coupling::Triangle> FixSphAle::mesh_triangles(std::size_t k) {
   auto* fm = static_cast<FixMeshSurface*>(modify->find_fix_id(w.mesh_id.c_str()));
   if (!fm) fail("wall '" + w.mesh_id + "' no longer exists");
   TriMesh* mesh = fm->triMesh();
-  std::vector<coupling::Triangle> tris(mesh->sizeLocal());
-  for (int i = 0; i < mesh->sizeLocal(); ++i) {
+  const int n = mesh->sizeLocal();
+  std::vector<coupling::Triangle> tris(n);
+  for (int i = 0; i < n; ++i) {
     for (int j = 0; j < 3; ++j) {
       double p[3];
       mesh->node(i, j, p);
@@ -180,16 +220,56 @@ void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
     const MeshWallArg& w = settings_.walls[k];
     if (dim_ != 3) fail("wall '" + w.mesh_id + "': mesh walls need dimension 3");
     auto* fm = static_cast<FixMeshSurface*>(modify->find_fix_id(w.mesh_id.c_str()));
-    mesh_moving_.push_back(fm->triMesh()->isMoving());
-    meshes_.add(elements, w.mesh_id, mesh_triangles(k), config_.dx);
-    mesh_csv_.emplace_back(config_.out_dir + "/mesh_" + w.mesh_id + ".csv");
-    mesh_csv_.back() << "t,triangle,fx,fy,fz\n";
-    mesh_csv_.back().precision(10);
+    TriMesh* mesh = fm->triMesh();
+    mesh_moving_.push_back(mesh->isMoving());
+    std::vector<coupling::Triangle> tris = mesh_triangles(k);
+    std::vector<int> ids(tris.size());
+    for (std::size_t i = 0; i < tris.size(); ++i) ids[i] = mesh->id(static_cast<int>(i));
+    std::vector<char> owned(tris.size(), 1);
+    if (parallel()) {
+      if (mesh->isMoving())
+        fail("wall '" + w.mesh_id + "' moves (fix move/mesh): moving mesh walls run on one MPI rank so far");
+      // LIGGGHTS spreads a mesh over the ranks; the fluid of a rank needs every triangle
+      // within a kernel support of its box: all ranks' triangles gathered once, the near
+      // ones kept, and each counted (CSV, summary) by the rank whose box holds its centroid
+      std::vector<double> mine;
+      for (std::size_t i = 0; i < tris.size(); ++i) {
+        mine.push_back(ids[i]);
+        for (const Vec3& p : tris[i]) mine.insert(mine.end(), {p.x(), p.y(), p.z()});
+      }
+      const std::vector<double> all = all_ranks_rows(mine);
+      const double support = solver_->kernel().support();
+      tris.clear();
+      ids.clear();
+      owned.clear();
+      for (std::size_t r = 0; r + 10 <= all.size(); r += 10) {
+        coupling::Triangle t;
+        for (int j = 0; j < 3; ++j) t[j] = Vec3(all[r + 1 + 3 * j], all[r + 2 + 3 * j], all[r + 3 + 3 * j]);
+        const Vec3 c = (t[0] + t[1] + t[2]) / 3.0;
+        double reach = 0.0;
+        for (const Vec3& p : t) reach = std::max(reach, (p - c).norm());
+        if (decomp_->box().distance(c, dim_) > support + reach) continue;
+        tris.push_back(t);
+        ids.push_back(static_cast<int>(all[r]));
+        owned.push_back(decomp_->box().contains(c, dim_));
+      }
+    }
+    meshes_.add(elements, w.mesh_id, tris, config_.dx);
+    mesh_triangle_ids_.push_back(std::move(ids));
+    mesh_triangle_owned_.push_back(std::move(owned));
+    mesh_csv_.emplace_back();
+    if (comm->me == 0) {
+      mesh_csv_.back().open(config_.out_dir + "/mesh_" + w.mesh_id + ".csv");
+      mesh_csv_.back() << "t,triangle,fx,fy,fz\n";
+      mesh_csv_.back().precision(10);
+    }
   }
 }
 
 std::vector<Kinematics> FixSphAle::sync_bodies() {
   const int nlocal = atom->nlocal;
+  // under mpirun the ghost atoms too: spheres of other ranks near this sub-box
+  const int nall = nlocal + (parallel() ? atom->nghost : 0);
   double** x = atom->x;
   double** v = atom->v;
   double** omega = atom->omega;
@@ -197,21 +277,30 @@ std::vector<Kinematics> FixSphAle::sync_bodies() {
   std::vector<Kinematics> now(bodies_.size());
   for (std::size_t k = 0; k < bodies_.size(); ++k) now[k] = bodies_.kinematics(k);
   std::vector<std::size_t> added;
-  for (int i = 0; i < nlocal; ++i) {
+  std::unordered_set<long long> visited;  // a ghost may be a periodic image of another
+  for (int i = 0; i < nall; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
+    const long long tag = atom->tag[i];
+    if (!visited.insert(tag).second) continue;
     Kinematics k;
     k.x = Vec3(x[i][0], x[i][1], dim_ == 3 ? x[i][2] : 0.0);
     k.v = Vec3(v[i][0], v[i][1], dim_ == 3 ? v[i][2] : 0.0);
     k.omega = dim_ == 3 ? Vec3(omega[i][0], omega[i][1], omega[i][2]) : Vec3(0, 0, omega[i][2]);
-    const long long tag = atom->tag[i];
+    const double r = atom->radius[i];
+    if (parallel() && r > body_radius_limit_ * (1.0 + 1e-12)) {
+      std::ostringstream m;
+      m << "atom " << tag << " has radius " << r << " m, larger than the " << body_radius_limit_
+        << " m the ghost cutoff was set for at the start of the run (largest atom or particle "
+        << "template then); start a new run after inserting larger atoms";
+      fail_local(m.str());
+    }
     auto it = body_of_tag_.find(tag);
     if (it == body_of_tag_.end()) {
-      const double r = atom->radius[i];
       if (2.0 * r < 2.0 * config_.dx) {
         std::ostringstream m;
         m << "atom " << tag << " has diameter " << 2 * r << " m, less than 2 dx = "
           << 2 * config_.dx << " m: too small for the fluid to resolve (refine dx)";
-        fail(m.str());
+        fail_local(m.str());
       }
       const coupling::Shape shape = dim_ == 3 ? coupling::Shape::sphere(r) : coupling::Shape::circle(r);
       const std::size_t b = bodies_.add(solver_->elements(), "atom" + std::to_string(tag), shape, config_.dx, k);
@@ -222,8 +311,10 @@ std::vector<Kinematics> FixSphAle::sync_bodies() {
       loads_.push_back({});
       added.push_back(b);
     } else {
-      seen[it->second] = 1;
-      now[it->second] = k;
+      const std::size_t b = it->second;
+      if (!bodies_.active(b)) bodies_.reactivate(b, solver_->elements(), k);  // back in view
+      seen[b] = 1;
+      now[b] = k;
     }
   }
   for (std::size_t b = 0; b < bodies_.size(); ++b)
@@ -231,28 +322,150 @@ std::vector<Kinematics> FixSphAle::sync_bodies() {
   if (!added.empty()) {
     // fluid particles closer than dx/2 to a new body leave the fluid (the lattice keeps
     // dx/2 from walls; a particle nearer than that is hit by the body before its pressure
-    // can push it away, and tunnels: tests/unit/test_prescribed_bodies.cpp)
-    sph_ale::Particles& P = solver_->particles();
+    // can push it away, and tunnels: tests/unit/test_prescribed_bodies.cpp). A body that
+    // only comes into this rank's view (a ghost) is more than a support away from its
+    // fluid and removes nothing.
     const double margin = 0.5 * config_.dx;
-    removed_inside_bodies_ += P.remove_unless([&](std::size_t i) {
-      for (std::size_t b : added) {
-        const Vec3 c = bodies_.kinematics(b).x;
-        if ((P.x[i] - c).norm() < bodies_.shape(b).bounding_radius() + margin) return false;
-      }
-      return true;
+    removed_inside_bodies_ += solver_->remove_particles([&](const Vec3& p) {
+      for (std::size_t b : added)
+        if ((p - bodies_.kinematics(b).x).norm() < bodies_.shape(b).bounding_radius() + margin) return true;
+      return false;
     });
   }
+  if (parallel()) update_element_keys();
   return now;
 }
 
-void FixSphAle::build_fluid() {
+// Global identity of each element, the same on every rank that holds it:
+//   scene walls (identical on every rank): bit 62 | index
+//   mesh walls:  bit 63 | mesh << 56 | LIGGGHTS triangle id << 20 | element in triangle
+//   bodies:      atom tag << 24 | element in body
+void FixSphAle::update_element_keys() {
+  const sph_ale::SurfaceElements& E = solver_->elements();
+  element_keys_.resize(E.size());
+  element_skip_.assign(E.size(), 0);
+  for (std::size_t e = 0; e < E.size(); ++e) element_keys_[e] = (std::uint64_t(1) << 62) | e;
+  for (std::size_t k = 0; k < meshes_.size(); ++k) {
+    const std::size_t first = meshes_.first_element(k);
+    for (std::size_t j = 0; j < meshes_.element_count(k); ++j) {
+      const std::size_t tri = meshes_.element_triangle(k, j);
+      element_keys_[first + j] = (std::uint64_t(1) << 63) | (std::uint64_t(k) << 56) |
+                                 (std::uint64_t(mesh_triangle_ids_[k][tri]) << 20) |
+                                 std::uint64_t(j - meshes_.triangle_first_element(k, tri));
+    }
+  }
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const std::size_t first = bodies_.first_element(b);
+    for (std::size_t j = 0; j < bodies_.element_count(b); ++j) {
+      element_keys_[first + j] = (std::uint64_t(tag_of_body_[b]) << 24) | j;
+      element_skip_[first + j] = !bodies_.active(b);
+    }
+  }
+}
+
+std::vector<char> FixSphAle::owned_elements() const {
+  const sph_ale::SurfaceElements& E = solver_->elements();
+  std::vector<char> owned(E.size(), 1);
+  for (std::size_t e = 0; e < E.size(); ++e)
+    owned[e] = E.area[e] > 0.0 && (!parallel() || decomp_->box().contains(E.x[e], dim_));
+  return owned;
+}
+
+// Before LIGGGHTS acquires its ghost atoms (first run under mpirun): the ghost cutoff must
+// reach every sphere whose surface comes within a kernel support of the sub-box, with the
+// neighbour skin as the most any atom moves before LIGGGHTS re-acquires them.
+void FixSphAle::setup_pre_exchange() {
+  if (solver_ || comm->nprocs == 1) return;
+  prepare_config();
+  if (!comm->ghost_velocity)
+    fail("under mpirun the fix needs the velocities of ghost atoms: add 'communicate single vel yes'");
+  for (int d = 0; d < dim_; ++d)
+    for (int side = 0; side < 2; ++side)
+      if (domain->boundary[d][side] >= 2)
+        fail("under mpirun the fluid needs fixed box faces ('boundary f f f' or periodic): "
+             "shrink-wrapped faces move LIGGGHTS' sub-boxes, on which the fluid lives");
+  double rmax = 0.0;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->mask[i] & groupbit) rmax = std::max(rmax, atom->radius[i]);
+  MPI_Allreduce(MPI_IN_PLACE, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  // granular pair cutoffs are the sum of the largest radii (of atoms or particle templates)
+  body_radius_limit_ = std::max(rmax, 0.5 * (neighbor->cutneighmax - neighbor->skin));
+  const double support = sph_ale::WendlandC2(config_.dimension, config_.h()).support();
+  const double need = body_radius_limit_ + support + neighbor->skin;
+  if (comm->cutghostuser < need) comm->cutghostuser = need;
+}
+
+void FixSphAle::prepare_config() {
+  if (config_ready_) return;
   config_ = fluid_config();
+  config_ready_ = true;
+}
+
+// The fluid on LIGGGHTS' sub-boxes: each rank owns the fluid in its sub-box, the faces of
+// the sub-boxes on the box's boundary open outwards (every particle has an owner).
+void FixSphAle::decompose() {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double mine[12];
+  for (int d = 0; d < 3; ++d) {
+    sub_lo_[d] = domain->sublo[d];
+    sub_hi_[d] = domain->subhi[d];
+    mine[d] = comm->myloc[d] == 0 ? -inf : domain->sublo[d];
+    mine[3 + d] = comm->myloc[d] == comm->procgrid[d] - 1 ? inf : domain->subhi[d];
+    mine[6 + d] = domain->sublo[d];
+    mine[9 + d] = domain->subhi[d];
+  }
+  std::vector<double> all(12 * comm->nprocs);
+  MPI_Allgather(mine, 12, MPI_DOUBLE, all.data(), 12, MPI_DOUBLE, world);
+  std::vector<sph_ale::Box> boxes(comm->nprocs), sub(comm->nprocs);
+  for (int r = 0; r < comm->nprocs; ++r) {
+    const double* b = &all[12 * r];
+    boxes[r] = {Vec3(b[0], b[1], b[2]), Vec3(b[3], b[4], b[5])};
+    sub[r] = {Vec3(b[6], b[7], b[8]), Vec3(b[9], b[10], b[11])};
+  }
+  decomp_ = std::make_unique<sph_ale::DomainDecomposition>(world, dim_, boxes, solver_->kernel().support());
+  // partners: ranks that may hold a body this rank holds (both within the ghost cutoff)
+  const double reach = 2.0 * std::max({comm->cutghost[0], comm->cutghost[1], comm->cutghost[2]});
+  std::vector<int> partners;
+  for (int q = 0; q < comm->nprocs; ++q) {
+    double gap = 0.0;  // ghosts fill a box around the sub-box: the largest gap along an axis
+    for (int d = 0; d < dim_; ++d)
+      gap = std::max({gap, sub[q].lo[d] - sub[comm->me].hi[d], sub[comm->me].lo[d] - sub[q].hi[d]});
+    if (q != comm->me && gap <= reach) partners.push_back(q);
+  }
+  char line[256];
+  std::snprintf(line, sizeof line, "fix sph/ale: fluid on LIGGGHTS' %d x %d x %d sub-boxes, ghost cutoff %g m (bodies up to radius %g m)\n",
+                comm->procgrid[0], comm->procgrid[1], comm->procgrid[2], comm->cutghost[0], body_radius_limit_);
+  info(line);
+  shared_sums_ = std::make_unique<sph_ale::SharedElementSums>(world);
+  shared_sums_->set_partners(partners);
+  solver_->set_decomposition(decomp_.get());
+  solver_->set_element_reduction([this](double* pressure, double* weight, std::size_t n) {
+    if (n != element_keys_.size()) throw std::logic_error("fix sph/ale: element keys out of date");
+    shared_sums_->sum(element_keys_, element_skip_, pressure, weight);
+  });
+}
+
+// The fluid's boxes are LIGGGHTS' sub-boxes at the start; `fix balance` would move them.
+void FixSphAle::check_sub_box_unchanged() {
+  int changed = 0;
+  for (int d = 0; d < 3; ++d) changed |= domain->sublo[d] != sub_lo_[d] || domain->subhi[d] != sub_hi_[d];
+  MPI_Allreduce(MPI_IN_PLACE, &changed, 1, MPI_INT, MPI_MAX, world);
+  if (changed)
+    fail("LIGGGHTS' sub-boxes changed during the run (fix balance?); the fluid's decomposition "
+         "follows the sub-boxes of the run's start");
+}
+
+void FixSphAle::build_fluid() {
+  prepare_config();
   try {
     solver_ = std::make_unique<sph_ale::Solver>(config_);
   } catch (const std::exception& e) {
     fail(e.what());
   }
+  if (comm->nprocs > 1) decompose();
   add_mesh_walls(solver_->elements());
+  wall_owners_ = solver_->elements().owner_names.size();
+  if (parallel()) update_element_keys();
   sync_bodies();
   motion_.add(&meshes_);
   motion_.add(&bodies_);
@@ -262,14 +475,16 @@ void FixSphAle::build_fluid() {
   fluid_pvd_ = std::make_unique<sph_ale::PvdSeries>(config_.out_dir, "fluid", "vtu");
   walls_pvd_ = std::make_unique<sph_ale::PvdSeries>(config_.out_dir, "walls", "vtp");
   next_frame_time_ = dem_time();
-  char line[512];
+  long long counts[2] = {static_cast<long long>(solver_->owned()), static_cast<long long>(removed_inside_bodies_)};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_LONG_LONG, MPI_SUM, world);
+  char line[640];
   std::snprintf(line, sizeof line,
-                 "fix sph/ale: %zu fluid particles (dx %g m, c0 %g m/s, gravity %g %g %g m/s^2), %zu surface elements, "
-                 "%zu bodies (%zu fluid particles inside them removed), coupling every %ld steps, "
-                 "output in %s\n",
-                 solver_->particles().size(), config_.dx, solver_->eos().c0, config_.gravity[0],
+                 "fix sph/ale: %lld fluid particles (dx %g m, c0 %g m/s, gravity %g %g %g m/s^2), %zu surface elements (rank 0), "
+                 "%zu bodies (%lld fluid particles inside them removed), coupling every %ld steps, "
+                 "%d MPI rank(s), output in %s\n",
+                 static_cast<long long>(counts[0]), config_.dx, solver_->eos().c0, config_.gravity[0],
                  config_.gravity[1], config_.gravity[2], solver_->elements().size(),
-                 bodies_.size(), removed_inside_bodies_, settings_.every, config_.out_dir.c_str());
+                 bodies_.size(), counts[1], settings_.every, comm->nprocs, config_.out_dir.c_str());
   info(line);
 }
 
@@ -286,6 +501,7 @@ void FixSphAle::setup(int) {
 // fluid last saw them to where LIGGGHTS has them now.
 void FixSphAle::couple() {
   const auto t_start = std::chrono::steady_clock::now();
+  if (parallel()) check_sub_box_unchanged();
   const std::vector<Kinematics> end = sync_bodies();
   const double t0 = solver_->time(), t1 = dem_time();
   if (t1 <= t0) return;
@@ -297,7 +513,8 @@ void FixSphAle::couple() {
     solver_->step(0.0, t1 - solver_->time(), &motion_);
     if (auto bad = solver_->check_state()) {
       solver_->restore_step_start(&motion_);
-      sph_ale::write_particles_vtu(config_.out_dir + "/blowup_last_good.vtu", solver_->particles());
+      const sph_ale::Particles all = solver_->gathered_particles();
+      if (comm->me == 0) sph_ale::write_particles_vtu(config_.out_dir + "/blowup_last_good.vtu", all);
       write_summary();
       fail("fluid " + bad->message + " (LIGGGHTS step " +
            std::to_string(update->ntimestep) + "); last good state in " + config_.out_dir +
@@ -334,19 +551,48 @@ void FixSphAle::post_force(int) {
   if (frame) write_frame();
 }
 
+// Collective: rank 0 writes the fluid, the elements (each once: those whose centre lies in
+// a rank's box) and the per-triangle loads of the mesh walls. In the elements' VTK the
+// owner of a wall element is its wall's index, of a body element W - 1 + the atom's tag
+// (W walls), the same whatever the number of ranks.
 void FixSphAle::write_frame() {
   const std::string dir = config_.out_dir;
+  const bool writer = comm->me == 0;
   if (config_.write_vtk) {
-    sph_ale::write_particles_vtu(dir + "/" + fluid_pvd_->next_frame(solver_->time()), solver_->particles());
-    fluid_pvd_->finish_frame();
-    sph_ale::write_elements_vtp(dir + "/" + walls_pvd_->next_frame(solver_->time()), solver_->elements());
-    walls_pvd_->finish_frame();
+    const sph_ale::Particles fluid = solver_->gathered_particles();
+    const sph_ale::SurfaceElements& E = solver_->elements();
+    const std::vector<char> owned = owned_elements();
+    sph_ale::SurfaceElements mine;
+    for (std::size_t e = 0; e < E.size(); ++e) {
+      if (!owned[e]) continue;
+      int label = E.owner[e];
+      if (label >= static_cast<int>(wall_owners_))
+        label = static_cast<int>(wall_owners_) - 1 + static_cast<int>(tag_of_body_[label - wall_owners_]);
+      mine.add(E.x[e], E.n[e], E.area[e], E.u[e], label);
+      mine.pressure.back() = E.pressure[e];
+      mine.pressure_shepard.back() = E.pressure_shepard[e];
+      mine.force.back() = E.force[e];
+    }
+    const sph_ale::SurfaceElements all = parallel() ? decomp_->gather(mine) : mine;
+    if (writer) {
+      sph_ale::write_particles_vtu(dir + "/" + fluid_pvd_->next_frame(solver_->time()), fluid);
+      fluid_pvd_->finish_frame();
+      sph_ale::write_elements_vtp(dir + "/" + walls_pvd_->next_frame(solver_->time()), all);
+      walls_pvd_->finish_frame();
+    }
   }
   for (std::size_t k = 0; k < meshes_.size(); ++k) {
     const auto loads = meshes_.triangle_loads(k, solver_->elements());
+    std::vector<double> rows;
     for (std::size_t j = 0; j < loads.size(); ++j)
-      mesh_csv_[k] << solver_->time() << "," << j << "," << loads[j].x() << "," << loads[j].y() << ","
-                   << loads[j].z() << "\n";
+      if (mesh_triangle_owned_[k][j])
+        rows.insert(rows.end(), {double(mesh_triangle_ids_[k][j]), loads[j].x(), loads[j].y(), loads[j].z()});
+    rows = sph_ale::gather_to_root(world, rows);
+    if (!writer) continue;
+    sort_rows(rows, 4);
+    for (std::size_t r = 0; r < rows.size(); r += 4)
+      mesh_csv_[k] << solver_->time() << "," << static_cast<long long>(rows[r]) << "," << rows[r + 1] << ","
+                   << rows[r + 2] << "," << rows[r + 3] << "\n";
     mesh_csv_[k].flush();
   }
   while (next_frame_time_ <= solver_->time() + 1e-12) next_frame_time_ += config_.output_interval;
@@ -362,26 +608,53 @@ void FixSphAle::post_run() {
 
 void FixSphAle::write_summary() const {
   if (!solver_) return;
+  // collective parts first: every rank takes part, rank 0 writes
   const sph_ale::FluidTotals tot = solver_->totals();
-  nlohmann::json bodies = nlohmann::json::array();
+  // bodies: each once, from the rank that owns its atom (on one rank: every body, also
+  // those whose atom is gone)
+  std::unordered_set<long long> local_tags;
+  for (int i = 0; i < atom->nlocal; ++i) local_tags.insert(atom->tag[i]);
+  std::vector<double> body_rows;
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    if (parallel() && !local_tags.count(tag_of_body_[k])) continue;
     const Kinematics& kin = bodies_.kinematics(k);
+    body_rows.insert(body_rows.end(), {double(tag_of_body_[k]), bodies_.active(k) ? 1.0 : 0.0, kin.x[0], kin.x[1],
+                                       kin.x[2], loads_[k].force[0], loads_[k].force[1], loads_[k].force[2]});
+  }
+  body_rows = sph_ale::gather_to_root(world, body_rows);
+  // walls: the sum over the elements each rank owns
+  const sph_ale::SurfaceElements& E = solver_->elements();
+  const std::vector<char> owned = owned_elements();
+  std::vector<double> wall_force(3 * wall_owners_, 0.0);
+  for (std::size_t e = 0; e < E.size(); ++e)
+    if (owned[e] && E.owner[e] < static_cast<int>(wall_owners_))
+      for (int d = 0; d < 3; ++d) wall_force[3 * E.owner[e] + d] += E.force[e][d];
+  double penetration_depth = solver_->wall_penetration_max_depth();
+  long long counts[3] = {static_cast<long long>(solver_->owned()), static_cast<long long>(removed_inside_bodies_),
+                         static_cast<long long>(solver_->wall_penetrations())};
+  MPI_Allreduce(MPI_IN_PLACE, wall_force.data(), static_cast<int>(wall_force.size()), MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(MPI_IN_PLACE, &penetration_depth, 1, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(MPI_IN_PLACE, counts, 3, MPI_LONG_LONG, MPI_SUM, world);
+  if (comm->me != 0) return;
+
+  sort_rows(body_rows, 8);
+  nlohmann::json bodies = nlohmann::json::array();
+  for (std::size_t r = 0; r < body_rows.size(); r += 8) {
     nlohmann::json pos = nlohmann::json::array(), force = nlohmann::json::array();
     for (int d = 0; d < dim_; ++d) {
-      pos.push_back(kin.x[d]);
-      force.push_back(loads_[k].force[d]);
+      pos.push_back(body_rows[r + 2 + d]);
+      force.push_back(body_rows[r + 5 + d]);
     }
-    bodies.push_back({{"tag", tag_of_body_[k]}, {"active", bodies_.active(k)},
+    bodies.push_back({{"tag", static_cast<long long>(body_rows[r])}, {"active", body_rows[r + 1] != 0.0},
                       {"position_m", pos}, {"fluid_force_N", force}});
   }
   nlohmann::json walls = nlohmann::json::object();
-  const auto forces = solver_->elements().owner_forces();
-  for (std::size_t k = 0; k < forces.size(); ++k) {
+  for (std::size_t k = 0; k < wall_owners_; ++k) {
     nlohmann::json fj = nlohmann::json::array();
-    for (int d = 0; d < dim_; ++d) fj.push_back(forces[k][d]);
-    walls[solver_->elements().owner_names[k]] = {{"force_N", fj}};
+    for (int d = 0; d < dim_; ++d) fj.push_back(wall_force[3 * k + d]);
+    walls[E.owner_names[k]] = {{"force_N", fj}};
   }
-  const double psteps = double(solver_->particles().size()) * double(solver_->steps());
+  const double psteps = double(counts[0]) * double(solver_->steps());
   nlohmann::json summary = {
       {"scene", settings_.scene_file.empty() ? "fix sph/ale" : settings_.scene_file},
       {"driver", "liggghts fix sph/ale"},
@@ -390,7 +663,8 @@ void FixSphAle::write_summary() const {
       {"c0", solver_->eos().c0},
       {"cfl", config_.cfl},
       {"order", config_.order},
-      {"particles", solver_->particles().size()},
+      {"particles", counts[0]},
+      {"mpi_ranks", comm->nprocs},
       {"surface_elements", solver_->elements().size()},
       {"steps", solver_->steps()},
       {"dem_steps", update->ntimestep},
@@ -407,9 +681,9 @@ void FixSphAle::write_summary() const {
         {"max_speed_m_s", tot.max_speed},
         {"max_speed_seen_m_s", solver_->max_speed_seen()},
         {"fluid_mass", tot.mass},
-        {"fluid_particles_removed_inside_bodies", removed_inside_bodies_},
-        {"wall_penetrations", solver_->wall_penetrations()},
-        {"wall_penetration_max_depth_m", solver_->wall_penetration_max_depth()},
+        {"fluid_particles_removed_inside_bodies", counts[1]},
+        {"wall_penetrations", counts[2]},
+        {"wall_penetration_max_depth_m", penetration_depth},
         {"walls", walls},
         {"bodies", bodies}}},
   };

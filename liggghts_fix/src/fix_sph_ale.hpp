@@ -8,11 +8,17 @@
 // (coupling::PrescribedBodies). The fluid's mean force and torque over that interval are
 // added to f and torque in post_force until the next coupling. No numerics here.
 //
-// Scope now: one MPI rank (the domain decomposition of the fluid is not written yet: the
-// fix stops with an error under mpirun -np > 1). Mesh walls may move (fix move/mesh);
-// their per-triangle fluid loads go to OUT/mesh_<ID>.csv at every frame.
+// Under mpirun the fluid lives on LIGGGHTS' own sub-boxes (sph_ale::DomainDecomposition):
+// each rank advances the fluid particles inside its sub-box (outer faces open), halo
+// particles come from the neighbouring ranks each stage, the bodies on a rank are its own
+// atoms and its ghost atoms (the ghost cutoff is raised to reach a sphere's surface within
+// a kernel support of the sub-box), and the element pressure sums (eq. 4) of elements
+// several ranks hold are completed between partner ranks (sph_ale::SharedElementSums), so
+// the owner of an atom holds its complete load. Mesh walls may move (fix move/mesh, on
+// one rank so far); their per-triangle fluid loads go to OUT/mesh_<ID>.csv at every frame.
 #pragma once
 #include <chrono>
+#include <cstdint>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -24,6 +30,8 @@
 #include "coupling/prescribed_meshes.hpp"
 #include "fix.h"
 #include "fix_arguments.hpp"
+#include "sph_ale/domain_decomposition.hpp"
+#include "sph_ale/shared_element_sums.hpp"
 #include "sph_ale/solver.hpp"
 #include "sph_ale/vtk_output.hpp"
 
@@ -38,15 +46,26 @@ class FixSphAle : public LAMMPS_NS::Fix {
 
   int setmask() override;
   void init() override;
+  void setup_pre_exchange() override;
   void setup(int vflag) override;
   void post_force(int vflag) override;
   void post_run() override;
 
  private:
   void build_fluid();
+  void prepare_config();
+  // MPI: the fluid on LIGGGHTS' sub-boxes; partners for the element sums.
+  void decompose();
+  void check_sub_box_unchanged();
+  void update_element_keys();
+  bool parallel() const { return decomp_ != nullptr; }
+  // Elements whose centre lies in this rank's fluid box (each element counted once).
+  std::vector<char> owned_elements() const;
   sph_ale::SimConfig fluid_config();
   void add_mesh_walls(sph_ale::SurfaceElements& elements);
+  // This rank's triangles of a mesh wall now (LIGGGHTS' local ones), normals into the fluid.
   std::vector<coupling::Triangle> mesh_triangles(std::size_t wall);
+  std::vector<double> all_ranks_rows(const std::vector<double>& mine) const;
   // Atoms of the group <-> bodies: new atoms become bodies (fluid inside them removed),
   // atoms gone are deactivated. Returns the kinematics of every body now.
   std::vector<coupling::Kinematics> sync_bodies();
@@ -55,10 +74,12 @@ class FixSphAle : public LAMMPS_NS::Fix {
   void write_frame();
   void write_summary() const;
   [[noreturn]] void fail(const std::string& message);
+  [[noreturn]] void fail_local(const std::string& message);
   void info(const std::string& text) const;
   double dem_time() const;
 
   FixSettings settings_;
+  bool config_ready_ = false;
   int dim_ = 3;
   sph_ale::SimConfig config_;
   std::unique_ptr<sph_ale::Solver> solver_;
@@ -67,6 +88,15 @@ class FixSphAle : public LAMMPS_NS::Fix {
   coupling::MotionGroup motion_;
   std::vector<bool> mesh_moving_;
   std::vector<std::ofstream> mesh_csv_;  // per-triangle fluid loads of each mesh wall, per frame
+  std::unique_ptr<sph_ale::DomainDecomposition> decomp_;
+  std::unique_ptr<sph_ale::SharedElementSums> shared_sums_;
+  std::vector<std::uint64_t> element_keys_;  // global element identity (MPI)
+  std::vector<char> element_skip_;            // deactivated body elements
+  double sub_lo_[3] = {0, 0, 0}, sub_hi_[3] = {0, 0, 0};
+  double body_radius_limit_ = 0.0;            // largest radius the ghost cutoff covers (MPI)
+  std::size_t wall_owners_ = 0;               // element owners before the bodies
+  std::vector<std::vector<int>> mesh_triangle_ids_;  // LIGGGHTS' triangle ids per mesh wall
+  std::vector<std::vector<char>> mesh_triangle_owned_;  // centroid in this rank's box
   std::unordered_map<long long, std::size_t> body_of_tag_;
   std::vector<long long> tag_of_body_;
   std::vector<coupling::BodyLoad> loads_;

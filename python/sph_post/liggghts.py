@@ -2,6 +2,8 @@
 from tests, examples and benchmarks, and reading what they write."""
 from __future__ import annotations
 
+import os
+import shutil
 import subprocess
 import time
 from pathlib import Path
@@ -10,12 +12,13 @@ import numpy as np
 
 
 def run_liggghts(exe, input_file, out_dir, variables: dict | None = None, expect=(),
-                 timeout=None, check=True, screen=None):
+                 timeout=None, check=True, screen=None, ranks: int | None = None):
     """Run ``exe -in input_file -var out OUT -var k v ... -log OUT/log.liggghts -screen none``
     with OUT as the working directory (nothing is written beside the input file).
     screen: a file name (relative to OUT) to write the screen output to instead of
     ``-screen none`` (stock LIGGGHTS 3.8 segfaults in fix mesh/surface without a screen);
-    it is checked for ERROR lines as the log is.
+    it is checked for ERROR lines as the log is. ranks: run under ``mpirun -np ranks``
+    (as root too, oversubscribing the cores if need be).
 
     Returns (completed_process, log_text, wall_seconds). With check=True raises
     RuntimeError with the command and the tail of log + output when LIGGGHTS exits non-zero,
@@ -28,10 +31,18 @@ def run_liggghts(exe, input_file, out_dir, variables: dict | None = None, expect
     cmd = [exe, "-in", str(Path(input_file).resolve()), "-var", "out", str(out)]
     for k, v in (variables or {}).items():
         cmd += ["-var", str(k), str(v)]
+    env = None
+    if ranks is not None:
+        mpirun = shutil.which("mpirun")
+        if mpirun is None:
+            raise RuntimeError("mpirun not found: scripts/setup.sh installs openmpi-bin")
+        cmd = [mpirun, "-np", str(ranks)] + cmd
+        env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+                   OMPI_MCA_rmaps_base_oversubscribe="1")
     screen_path = None if screen is None else out / screen
     cmd += ["-log", str(out / "log.liggghts"), "-screen", "none" if screen_path is None else str(screen_path)]
     t0 = time.perf_counter()
-    cp = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=timeout)
+    cp = subprocess.run(cmd, cwd=out, capture_output=True, text=True, timeout=timeout, env=env)
     wall = time.perf_counter() - t0
     log = out / "log.liggghts"
     text = log.read_text(errors="replace") if log.exists() else ""
@@ -59,3 +70,25 @@ def trajectory_deviation(t, y, t_ref, y_ref, y_start) -> float:
     yr = np.interp(t[keep], t_ref, y_ref)
     travel = np.max(np.abs(np.asarray(y_ref) - y_start))
     return float(np.max(np.abs(np.asarray(y)[keep] - yr)) / travel)
+
+
+def read_dump(path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """A LIGGGHTS text ``dump custom`` (sorted by id, the same atoms in every frame):
+    (times as step numbers, {column: array of shape (frames, atoms)})."""
+    steps, frames, columns = [], [], None
+    lines = Path(path).read_text().splitlines()
+    i = 0
+    while i < len(lines):
+        if lines[i].startswith("ITEM: TIMESTEP"):
+            steps.append(int(lines[i + 1]))
+            n = int(lines[i + 3])
+            j = i + 4
+            while not lines[j].startswith("ITEM: ATOMS"):
+                j += 1
+            columns = lines[j].split()[2:]
+            frames.append(np.loadtxt(lines[j + 1:j + 1 + n], ndmin=2))
+            i = j + 1 + n
+        else:
+            i += 1
+    data = np.array(frames)
+    return np.array(steps), {c: data[:, :, k] for k, c in enumerate(columns or [])}

@@ -242,6 +242,26 @@ long long DomainDecomposition::sum(long long value) const {
   return value;
 }
 
+std::vector<double> gather_to_root(MPI_Comm comm, const std::vector<double>& mine) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(size), displs(size);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  std::vector<double> all;
+  if (rank == 0) {
+    int total = 0;
+    for (int r = 0; r < size; ++r) {
+      displs[r] = total;
+      total += counts[r];
+    }
+    all.resize(total);
+  }
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm);
+  return all;
+}
+
 Particles DomainDecomposition::gather(const Particles& P, std::size_t n_owned) const {
   // x, w, m, mom, u, rho, p: 3 + 1 + 1 + 3 + 3 + 1 + 1
   constexpr int N = 13;
@@ -253,19 +273,7 @@ Particles DomainDecomposition::gather(const Particles& P, std::size_t n_owned) c
     b[11] = P.rho[i];
     b[12] = P.p[i];
   }
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(size_), displs(size_);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
-  std::vector<double> all;
-  if (rank_ == 0) {
-    int total = 0;
-    for (int r = 0; r < size_; ++r) {
-      displs[r] = total;
-      total += counts[r];
-    }
-    all.resize(total);
-  }
-  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm_);
+  const std::vector<double> all = gather_to_root(comm_, mine);
   Particles G;
   if (rank_ != 0) return G;
   G.resize(all.size() / N);
@@ -277,6 +285,35 @@ Particles DomainDecomposition::gather(const Particles& P, std::size_t n_owned) c
     G.rho[i] = b[11];
     G.p[i] = b[12];
     G.c[i] = 0.0;
+  }
+  return G;
+}
+
+SurfaceElements DomainDecomposition::gather(const SurfaceElements& E) const {
+  // x, n, area, u, owner, pressure, pressure_shepard, force: 3 + 3 + 1 + 3 + 1 + 1 + 1 + 3
+  constexpr int N = 16;
+  std::vector<double> mine(N * E.size());
+  for (std::size_t e = 0; e < E.size(); ++e) {
+    double* b = &mine[N * e];
+    for (int d = 0; d < 3; ++d) {
+      b[d] = E.x[e][d];
+      b[3 + d] = E.n[e][d];
+      b[7 + d] = E.u[e][d];
+      b[13 + d] = E.force[e][d];
+    }
+    b[6] = E.area[e];
+    b[10] = E.owner[e];
+    b[11] = E.pressure[e];
+    b[12] = E.pressure_shepard[e];
+  }
+  const std::vector<double> all = gather_to_root(comm_, mine);
+  SurfaceElements G;
+  for (std::size_t e = 0; e < all.size() / N; ++e) {
+    const double* b = &all[N * e];
+    G.add(Vec3(b[0], b[1], b[2]), Vec3(b[3], b[4], b[5]), b[6], Vec3(b[7], b[8], b[9]), static_cast<int>(b[10]));
+    G.pressure.back() = b[11];
+    G.pressure_shepard.back() = b[12];
+    G.force.back() = Vec3(b[13], b[14], b[15]);
   }
   return G;
 }

@@ -81,6 +81,14 @@ void Solver::set_decomposition(DomainDecomposition* decomposition) {
   n_owned_ = particles_.size();
 }
 
+std::size_t Solver::remove_particles(const std::function<bool(const Vec3&)>& remove) {
+  Particles& P = particles_;
+  P.resize(owned());  // the halo is rebuilt at the next stage
+  const std::size_t removed = P.remove_unless([&](std::size_t i) { return !remove(P.x[i]); });
+  if (decomp_) n_owned_ = P.size();
+  return removed;
+}
+
 Particles Solver::gathered_particles() const {
   if (!decomp_) return particles_;
   return decomp_->gather(particles_, n_owned_);
@@ -166,6 +174,20 @@ void Solver::build_neighbours() {
       wall_w_[kb] = kernel_.value(std::sqrt(r2));
       ++kb;
     });
+    // Canonical order of the particle's elements, nearest first (ties by position): the
+    // normal clusters of compute_wall_factors are seeded in this order, which must not
+    // depend on how elements are numbered (bodies are numbered differently on MPI ranks).
+    const auto before = [&](std::size_t ka, std::size_t kc) {
+      if (wall_w_[ka] != wall_w_[kc]) return wall_w_[ka] > wall_w_[kc];
+      const Vec3& a = elements_.x[wall_b_[ka]];
+      const Vec3& c = elements_.x[wall_b_[kc]];
+      return std::lexicographical_compare(a.data(), a.data() + 3, c.data(), c.data() + 3);
+    };
+    for (std::size_t k = wall_start_[i] + 1; k < kb; ++k)  // insertion sort: a few elements
+      for (std::size_t m = k; m > wall_start_[i] && before(m, m - 1); --m) {
+        std::swap(wall_b_[m], wall_b_[m - 1]);
+        std::swap(wall_w_[m], wall_w_[m - 1]);
+      }
   }
   // reverse index: for j < i, the slot of i in j's list, where the pair flux is stored
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
@@ -475,7 +497,9 @@ void Solver::compute_element_loads() {
       E.pressure[wall_b_[k]] += 2.0 * P.w[i] * wall_pstar_[k] * wall_w_[k];
       E.pressure_shepard[wall_b_[k]] += 2.0 * P.w[i] * wall_w_[k];
     }
-  if (decomp_ && E.size() > 0) {  // every rank holds every element: sum the ranks' parts
+  if (element_reduction_) {
+    element_reduction_(E.pressure.data(), E.pressure_shepard.data(), E.size());
+  } else if (decomp_ && E.size() > 0) {  // every rank holds every element: sum the ranks' parts
     decomp_->sum(E.pressure.data(), static_cast<int>(E.size()));
     decomp_->sum(E.pressure_shepard.data(), static_cast<int>(E.size()));
   }

@@ -10,3 +10,14 @@ target_include_directories(sph_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sph_unit_tests PRIVATE liggghts_sph_arguments sph_ale_scene coupling sph_ale GTest::gtest_main)
 
 gtest_discover_tests(sph_unit_tests DISCOVERY_TIMEOUT 60)
+
+# Tests that need several MPI ranks: their own executables, run by ctest under mpirun.
+find_package(MPI REQUIRED COMPONENTS CXX)
+add_executable(sph_mpi_unit_tests ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_shared_element_sums.cpp)
+target_link_libraries(sph_mpi_unit_tests PRIVATE sph_ale GTest::gtest MPI::MPI_CXX)
+add_test(NAME shared_element_sums_np3
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 ${MPIEXEC_PREFLAGS}
+                 $<TARGET_FILE:sph_mpi_unit_tests> ${MPIEXEC_POSTFLAGS})
+# as root (CI containers) and on machines with fewer cores than ranks
+set_tests_properties(shared_element_sums_np3 PROPERTIES
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")

@@ -35,6 +35,8 @@ class BodySurfaces {
                   std::vector<SurfacePatch> patches, const Kinematics& k);
 
   void place(std::size_t body, const Kinematics& k, sph_ale::SurfaceElements& elements) const;
+  // Gives the body's elements their areas again (after they were set to zero).
+  void restore_areas(std::size_t body, sph_ale::SurfaceElements& elements) const;
   BodyLoad load(std::size_t body, const Vec3& centre, const sph_ale::SurfaceElements& elements) const;
 
   std::size_t size() const { return ranges_.size(); }

@@ -27,6 +27,11 @@ class PrescribedBodies : public sph_ale::BoundaryMotion {
                   double dx, const Kinematics& k);
   // A body that left the outside code: its elements get zero area (no flux, no load).
   void deactivate(std::size_t body, sph_ale::SurfaceElements& elements);
+  // A deactivated body comes back at kinematics k (at rest until the next interval): an
+  // atom that left this rank's view and entered it again.
+  void reactivate(std::size_t body, sph_ale::SurfaceElements& elements, const Kinematics& k);
+  std::size_t first_element(std::size_t body) const { return surfaces_.first_element(body); }
+  std::size_t element_count(std::size_t body) const { return surfaces_.element_count(body); }
   bool active(std::size_t body) const { return bodies_[body].active; }
   std::size_t size() const { return bodies_.size(); }
   const Shape& shape(std::size_t body) const { return bodies_[body].shape; }

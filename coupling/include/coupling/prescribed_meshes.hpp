@@ -27,6 +27,13 @@ class PrescribedMeshes : public sph_ale::BoundaryMotion {
   std::size_t size() const { return meshes_.size(); }
   int owner(std::size_t mesh) const { return meshes_[mesh].owner; }
   std::size_t triangle_count(std::size_t mesh) const { return meshes_[mesh].start.size(); }
+  // The mesh's elements are [first_element, first_element + element_count); element j of
+  // them lies in triangle element_triangle(mesh, j), the triangle's elements start at
+  // triangle_first_element(mesh, tri) (relative to first_element).
+  std::size_t first_element(std::size_t mesh) const { return meshes_[mesh].first; }
+  std::size_t element_count(std::size_t mesh) const { return meshes_[mesh].elements.size(); }
+  std::size_t element_triangle(std::size_t mesh, std::size_t j) const { return meshes_[mesh].elements[j].triangle; }
+  std::size_t triangle_first_element(std::size_t mesh, std::size_t tri) const { return meshes_[mesh].tri_first[tri]; }
 
   // Mesh `mesh` moves to `end` (same triangles, same order) by t1; meshes not given an
   // interval stay where they are. Throws std::invalid_argument on a size mismatch.

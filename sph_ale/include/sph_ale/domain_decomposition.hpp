@@ -19,6 +19,7 @@
 
 #include "sph_ale/blowup.hpp"
 #include "sph_ale/particles.hpp"
+#include "sph_ale/surface_elements.hpp"
 #include "sph_ale/vec.hpp"
 
 namespace sph_ale {
@@ -65,6 +66,9 @@ class DomainDecomposition {
   long long sum(long long value) const;
   // The all-ranks particle set gathered on rank 0 (output frames only); others get empty.
   Particles gather(const Particles& P, std::size_t n_owned) const;
+  // All ranks' elements E on rank 0 (others get none), in rank order, without owner names
+  // (the owner numbers are kept as given). For output frames.
+  SurfaceElements gather(const SurfaceElements& E) const;
 
  private:
   template <int N, class Pack, class Unpack>
@@ -78,6 +82,9 @@ class DomainDecomposition {
   std::vector<std::vector<std::size_t>> halo_send_;  // per neighbour: owned indices sent
   std::vector<std::size_t> halo_recv_count_;          // per neighbour
 };
+
+// Every rank's values concatenated on rank 0 in rank order (empty elsewhere); collective.
+std::vector<double> gather_to_root(MPI_Comm comm, const std::vector<double>& mine);
 
 // MPI_Init when launched by mpirun (Open MPI or PMIx environment), nothing otherwise;
 // returns true when MPI is running with more than one rank.

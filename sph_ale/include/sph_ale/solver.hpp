@@ -12,6 +12,7 @@
 // momentum are conserved to round-off. Time stepping: SSP-RK3 (rk3.hpp).
 #pragma once
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,6 +84,16 @@ class Solver {
   // All ranks' particles on rank 0 (empty elsewhere), or this solver's particles when
   // serial; collective under a decomposition. For output frames.
   Particles gathered_particles() const;
+  // Under a decomposition whose ranks hold different surface elements (the LIGGGHTS fix),
+  // completes the per-element sums of eq. 4 over the ranks: called each stage with this
+  // rank's parts of sum_j 2 w_j P* W (pressure) and sum_j 2 w_j W (weight), n elements.
+  // Without it, a decomposition adds the ranks' parts with an allreduce (every rank
+  // holding every element, as the standalone driver does).
+  using ElementReduction = std::function<void(double* pressure, double* weight, std::size_t n)>;
+  void set_element_reduction(ElementReduction reduce) { element_reduction_ = std::move(reduce); }
+  // Removes the owned particles for which remove(x) is true (between steps, e.g. where a
+  // new body appears); returns how many.
+  std::size_t remove_particles(const std::function<bool(const Vec3&)>& remove);
 
   double time() const { return time_; }
   std::size_t steps() const { return steps_; }
@@ -147,6 +158,7 @@ class Solver {
   std::vector<double> wall_omega_;  // 1: truncation explained by walls, 0: free surface
 
   DomainDecomposition* decomp_ = nullptr;
+  ElementReduction element_reduction_;
   std::size_t n_owned_ = 0;
   bool parallel_ = true;
   double time_ = 0.0;
