@@ -9,7 +9,7 @@ std::size_t BodySurfaces::add(sph_ale::SurfaceElements& e, const std::string& na
   if (!ranges_.empty() && ranges_.back().first + ranges_.back().count != e.size())
     throw std::logic_error("body elements must be appended after all walls, contiguously");
   Range r;
-  r.owner = e.add_owner(name);
+  r.owner = e.add_owner(name, /*is_body=*/true);
   r.first = e.size();
   r.count = patches.size();
   for (const SurfacePatch& p : patches) e.add(Vec3::Zero(), p.n, p.area, Vec3::Zero(), r.owner);

@@ -93,6 +93,7 @@ void FixSphAle::fail(const std::string& message) {
 // For a problem only some ranks see (an atom of their own): error->all would wait for
 // the others forever.
 void FixSphAle::fail_local(const std::string& message) {
+  if (comm->nprocs == 1) fail(message);  // error->all: the log gets the message too
   error->one(FLERR, ("fix sph/ale: " + message).c_str());
   std::exit(1);
 }
@@ -248,7 +249,9 @@ void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
         const Vec3 c = (t[0] + t[1] + t[2]) / 3.0;
         double reach = 0.0;
         for (const Vec3& p : t) reach = std::max(reach, (p - c).norm());
-        if (decomp_->box().distance(c, dim_) > support + reach) continue;
+        // the fluid's reach (a support) and a body's film (a sphere of this rank within a
+        // support of the triangle)
+        if (decomp_->box().distance(c, dim_) > body_radius_limit_ + 2.0 * support + reach) continue;
         tris.push_back(t);
         ids.push_back(static_cast<int>(all[r]));
         owned.push_back(decomp_->box().contains(c, dim_));
@@ -332,24 +335,26 @@ std::vector<Kinematics> FixSphAle::sync_bodies() {
       return false;
     });
   }
-  if (parallel()) update_element_keys();
+  update_element_keys();
   return now;
 }
 
-// Global identity of each element, the same on every rank that holds it:
-//   scene walls (identical on every rank): bit 62 | index
-//   mesh walls:  bit 63 | mesh << 56 | LIGGGHTS triangle id << 20 | element in triangle
-//   bodies:      atom tag << 24 | element in body
+// Global identity of each element, the same on every rank that holds it, and ordered as
+// the elements are on one rank (walls, meshes, bodies by tag), which is the order each
+// particle visits its elements in (Solver::set_element_order), on any number of ranks:
+//   scene walls (identical on every rank): index
+//   mesh walls:  bit 62 | mesh << 54 | LIGGGHTS triangle id << 20 | element in triangle
+//   bodies:      bit 63 | atom tag << 24 | element in body
 void FixSphAle::update_element_keys() {
   const sph_ale::SurfaceElements& E = solver_->elements();
   element_keys_.resize(E.size());
   element_skip_.assign(E.size(), 0);
-  for (std::size_t e = 0; e < E.size(); ++e) element_keys_[e] = (std::uint64_t(1) << 62) | e;
+  for (std::size_t e = 0; e < E.size(); ++e) element_keys_[e] = e;
   for (std::size_t k = 0; k < meshes_.size(); ++k) {
     const std::size_t first = meshes_.first_element(k);
     for (std::size_t j = 0; j < meshes_.element_count(k); ++j) {
       const std::size_t tri = meshes_.element_triangle(k, j);
-      element_keys_[first + j] = (std::uint64_t(1) << 63) | (std::uint64_t(k) << 56) |
+      element_keys_[first + j] = (std::uint64_t(1) << 62) | (std::uint64_t(k) << 54) |
                                  (std::uint64_t(mesh_triangle_ids_[k][tri]) << 20) |
                                  std::uint64_t(j - meshes_.triangle_first_element(k, tri));
     }
@@ -357,7 +362,7 @@ void FixSphAle::update_element_keys() {
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     const std::size_t first = bodies_.first_element(b);
     for (std::size_t j = 0; j < bodies_.element_count(b); ++j) {
-      element_keys_[first + j] = (std::uint64_t(tag_of_body_[b]) << 24) | j;
+      element_keys_[first + j] = (std::uint64_t(1) << 63) | (std::uint64_t(tag_of_body_[b]) << 24) | j;
       element_skip_[first + j] = !bodies_.active(b);
     }
   }
@@ -372,8 +377,9 @@ std::vector<char> FixSphAle::owned_elements() const {
 }
 
 // Before LIGGGHTS acquires its ghost atoms (first run under mpirun): the ghost cutoff must
-// reach every sphere whose surface comes within a kernel support of the sub-box, with the
-// neighbour skin as the most any atom moves before LIGGGHTS re-acquires them.
+// reach every sphere whose surface comes within a kernel support of the sub-box (and,
+// with film pressure, every sphere within a support of those), with the neighbour skin as
+// the most any atom moves before LIGGGHTS re-acquires them.
 void FixSphAle::setup_pre_exchange() {
   if (solver_ || comm->nprocs == 1) return;
   prepare_config();
@@ -391,7 +397,9 @@ void FixSphAle::setup_pre_exchange() {
   // granular pair cutoffs are the sum of the largest radii (of atoms or particle templates)
   body_radius_limit_ = std::max(rmax, 0.5 * (neighbor->cutneighmax - neighbor->skin));
   const double support = sph_ale::WendlandC2(config_.dimension, config_.h()).support();
-  const double need = body_radius_limit_ + support + neighbor->skin;
+  // a sphere's owner also needs every body its film pressure can act between
+  // (sph_ale/film_pressure.hpp: surfaces within a support): 2 r_max + support
+  const double need = (config_.film_pressure ? 2.0 : 1.0) * body_radius_limit_ + support + neighbor->skin;
   if (comm->cutghostuser < need) comm->cutghostuser = need;
 }
 
@@ -465,7 +473,8 @@ void FixSphAle::build_fluid() {
   if (comm->nprocs > 1) decompose();
   add_mesh_walls(solver_->elements());
   wall_owners_ = solver_->elements().owner_names.size();
-  if (parallel()) update_element_keys();
+  update_element_keys();
+  solver_->set_element_order(&element_keys_);
   sync_bodies();
   motion_.add(&meshes_);
   motion_.add(&bodies_);

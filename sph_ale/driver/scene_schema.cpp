@@ -141,6 +141,11 @@ const std::vector<KeySpec>& keys() {
        .description = "near walls, renormalise the pressure force so linear pressure fields "
                       "balance exactly (not exactly momentum-conservative near walls)",
        .set = [](Target& t, const Value& v) { t.cfg.wall_renormalisation = v.boolean; }},
+      {.path = "numerics.film_pressure", .type = T::Boolean, .default_text = "true",
+       .description = "dry body elements facing another solid within a kernel support carry "
+                      "the pressure of the fluid around them (unresolved film; a force between "
+                      "the two solids)",
+       .set = [](Target& t, const Value& v) { t.cfg.film_pressure = v.boolean; }},
       {.path = "numerics.wall_min_pressure", .type = T::Number, .default_text = "-1e30", .unit = "Pa",
        .description = "lower bound of the wall pressure P* (walls do not pull below it); "
                       "-1e30 = off",

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "sph_ale/domain_decomposition.hpp"
+#include "sph_ale/film_pressure.hpp"
 #include "sph_ale/fluid_init.hpp"
 #include "sph_ale/rk3.hpp"
 #include "sph_ale/wall_geometry.hpp"
@@ -174,14 +175,13 @@ void Solver::build_neighbours() {
       wall_w_[kb] = kernel_.value(std::sqrt(r2));
       ++kb;
     });
-    // Canonical order of the particle's elements, nearest first (ties by position): the
-    // normal clusters of compute_wall_factors are seeded in this order, which must not
-    // depend on how elements are numbered (bodies are numbered differently on MPI ranks).
+    // The particle's elements in the canonical order (element index, or the order keys a
+    // caller set): the normal clusters of compute_wall_factors are seeded in this order,
+    // which must not depend on the cell the element lies in, nor on how the elements
+    // happen to be numbered on an MPI rank.
+    const std::vector<std::uint64_t>* keys = element_order_;
     const auto before = [&](std::size_t ka, std::size_t kc) {
-      if (wall_w_[ka] != wall_w_[kc]) return wall_w_[ka] > wall_w_[kc];
-      const Vec3& a = elements_.x[wall_b_[ka]];
-      const Vec3& c = elements_.x[wall_b_[kc]];
-      return std::lexicographical_compare(a.data(), a.data() + 3, c.data(), c.data() + 3);
+      return keys ? (*keys)[wall_b_[ka]] < (*keys)[wall_b_[kc]] : wall_b_[ka] < wall_b_[kc];
     };
     for (std::size_t k = wall_start_[i] + 1; k < kb; ++k)  // insertion sort: a few elements
       for (std::size_t m = k; m > wall_start_[i] && before(m, m - 1); --m) {
@@ -511,8 +511,11 @@ void Solver::compute_element_loads() {
   // few particles touch the element's support (N_b <= 0.3: contact lines, droplets) eq. 4
   // itself, which tapers the load with the wetted fraction; linear in between.
   const bool local_load = config_.wall_renormalisation;
+  element_weight_.resize(E.size());
+  element_load_pressure_.resize(E.size());
   for (std::size_t b = 0; b < E.size(); ++b) {
     const double norm = E.pressure_shepard[b];
+    element_weight_[b] = norm;
     E.pressure_shepard[b] = norm > 0.0 ? E.pressure[b] / norm : 0.0;
     double load_pressure = E.pressure[b];
     if (local_load && norm > 0.0) {
@@ -520,7 +523,10 @@ void Solver::compute_element_loads() {
       load_pressure = E.pressure[b] / (wet * norm + (1.0 - wet));
     }
     E.force[b] = -E.area[b] * load_pressure * E.n[b];
+    element_load_pressure_[b] = load_pressure;
   }
+  if (config_.film_pressure)
+    film_ = apply_film_pressure(E, element_weight_, element_load_pressure_, element_grid_, kernel_.support(), config_.rho0, config_.gravity);
 }
 
 void Solver::rhs(double t, int stage, BoundaryMotion* motion) {

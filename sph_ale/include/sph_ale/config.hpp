@@ -66,6 +66,7 @@ struct SimConfig {
   // hydrostatic states balance exactly. Breaks exact fluid-wall momentum exchange by the
   // size of the correction; false keeps the scheme exactly conservative.
   bool wall_renormalisation = true;
+  bool film_pressure = true;  // pressure in unresolved films between solids (film_pressure.hpp)
   // Lower bound of the partial-Riemann wall pressure P*: a wall pushes but does not pull
   // fluid below this (gauge) pressure. Off by default: a floor at 0 Pa changed the wedge
   // force by 2 % only and made the dam break at cfl = 3 blow up (tests/python/test_stability.py).

@@ -12,6 +12,7 @@
 // momentum are conserved to round-off. Time stepping: SSP-RK3 (rk3.hpp).
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -21,6 +22,7 @@
 #include "sph_ale/blowup.hpp"
 #include "sph_ale/config.hpp"
 #include "sph_ale/eos.hpp"
+#include "sph_ale/film_pressure.hpp"
 #include "sph_ale/kernel.hpp"
 #include "sph_ale/particles.hpp"
 #include "sph_ale/riemann.hpp"
@@ -91,6 +93,11 @@ class Solver {
   // holding every element, as the standalone driver does).
   using ElementReduction = std::function<void(double* pressure, double* weight, std::size_t n)>;
   void set_element_reduction(ElementReduction reduce) { element_reduction_ = std::move(reduce); }
+  // Canonical order of the elements (a key per element, unique; default: the element
+  // index), in which each particle visits the elements it sees: ranks that number the same
+  // elements differently (the LIGGGHTS fix) then compute the same fluxes. The vector must
+  // outlive the solver's use of it and hold a key for every element.
+  void set_element_order(const std::vector<std::uint64_t>* keys) { element_order_ = keys; }
   // Removes the owned particles for which remove(x) is true (between steps, e.g. where a
   // new body appears); returns how many.
   std::size_t remove_particles(const std::function<bool(const Vec3&)>& remove);
@@ -117,6 +124,8 @@ class Solver {
   double probe_pressure(const Vec3& position) const;  // Shepard-normalised kernel sum
   double max_speed_seen() const { return max_speed_seen_; }
   std::size_t wall_penetrations() const { return penetrations_; }
+  // Film loads of the last evaluated stage (film_pressure.hpp).
+  const FilmPressureStats& film_pressure() const { return film_; }
   double wall_penetration_max_depth() const { return max_penetration_depth_; }
 
  private:
@@ -156,9 +165,13 @@ class Solver {
   std::vector<double> wall_pstar_;  // P* of each particle-element pair
   std::vector<Mat3> wall_renorm_;   // T_i^-1 near walls, identity elsewhere
   std::vector<double> wall_omega_;  // 1: truncation explained by walls, 0: free surface
+  std::vector<double> element_weight_;  // N_b = sum_j 2 w_j W~_bj of the last stage
+  std::vector<double> element_load_pressure_;  // pressure of each element's fluid load
+  FilmPressureStats film_;
 
   DomainDecomposition* decomp_ = nullptr;
   ElementReduction element_reduction_;
+  const std::vector<std::uint64_t>* element_order_ = nullptr;
   std::size_t n_owned_ = 0;
   bool parallel_ = true;
   double time_ = 0.0;

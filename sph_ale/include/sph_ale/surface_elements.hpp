@@ -27,11 +27,13 @@ struct SurfaceElements {
   std::vector<double> pressure_shepard;
 
   std::vector<std::string> owner_names;
+  std::vector<char> owner_is_body;  // a body's (coupling layer) or a wall's elements
 
   std::size_t size() const { return x.size(); }
 
-  int add_owner(const std::string& name) {
+  int add_owner(const std::string& name, bool is_body = false) {
     owner_names.push_back(name);
+    owner_is_body.push_back(is_body);
     return static_cast<int>(owner_names.size()) - 1;
   }
 

@@ -1,0 +1,71 @@
+#include "sph_ale/film_pressure.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sph_ale {
+
+namespace {
+constexpr double kDryBelow = 0.3, kWetRange = 0.2;  // the load blend of compute_element_loads
+constexpr double kFacing = -0.5;                    // n_b . n_c below this: the surfaces face each other
+
+double dryness(double weight) { return 1.0 - std::clamp((weight - kDryBelow) / kWetRange, 0.0, 1.0); }
+}  // namespace
+
+FilmPressureStats apply_film_pressure(SurfaceElements& E, const std::vector<double>& weight,
+                                      const std::vector<double>& load_pressure, const CellGrid& grid,
+                                      double support, double rho0, const Vec3& gravity) {
+  FilmPressureStats stats;
+  const std::size_t n = E.size();
+  if (n == 0 || E.owner_is_body.empty()) return stats;
+  // wetted elements of each body
+  std::vector<std::vector<std::size_t>> wet(E.owner_names.size());
+  bool any_dry = false;
+  for (std::size_t b = 0; b < n; ++b) {
+    if (!E.owner_is_body[E.owner[b]] || E.area[b] <= 0.0) continue;
+    if (dryness(weight[b]) == 0.0)
+      wet[E.owner[b]].push_back(b);
+    else
+      any_dry = true;
+  }
+  if (!any_dry) return stats;
+  const double s2 = support * support;
+  for (std::size_t b = 0; b < n; ++b) {
+    const int owner = E.owner[b];
+    if (!E.owner_is_body[owner] || E.area[b] <= 0.0 || wet[owner].empty()) continue;
+    const double d_b = dryness(weight[b]);
+    if (d_b == 0.0) continue;
+    // the facing element of another owner nearest to b
+    std::size_t facing = n;
+    double best = s2;
+    grid.for_each_near(E.x[b], [&](std::size_t c) {
+      if (E.owner[c] == owner || E.area[c] <= 0.0 || E.n[c].dot(E.n[b]) > kFacing) return;
+      const Vec3 r = E.x[c] - E.x[b];
+      const double r2 = r.squaredNorm();
+      // in front of b, or behind it by less than a quarter support (a resting contact
+      // overlaps a little)
+      if (r.dot(E.n[b]) <= -0.25 * support || r2 >= best) return;
+      best = r2;
+      facing = c;
+    });
+    if (facing == n) continue;
+    // the pressure of the nearest wetted element of the body, carried to b
+    std::size_t w = wet[owner].front();
+    double dw = (E.x[w] - E.x[b]).squaredNorm();
+    for (std::size_t k : wet[owner]) {
+      const double d = (E.x[k] - E.x[b]).squaredNorm();
+      if (d < dw) { dw = d; w = k; }
+    }
+    const double p = std::max(0.0, E.pressure_shepard[w] + rho0 * gravity.dot(E.x[b] - E.x[w]));
+    const double top_up = p - load_pressure[b];  // what the few particles there do not carry
+    if (top_up <= 0.0) continue;
+    const Vec3 f = -d_b * E.area[b] * top_up * E.n[b];
+    E.force[b] += f;
+    E.force[facing] -= f;
+    ++stats.elements;
+    stats.max_pressure = std::max(stats.max_pressure, p);
+  }
+  return stats;
+}
+
+}  // namespace sph_ale
