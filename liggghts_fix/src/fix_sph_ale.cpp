@@ -377,9 +377,8 @@ std::vector<char> FixSphAle::owned_elements() const {
 }
 
 // Before LIGGGHTS acquires its ghost atoms (first run under mpirun): the ghost cutoff must
-// reach every sphere whose surface comes within a kernel support of the sub-box (and,
-// with film pressure, every sphere within a support of those), with the neighbour skin as
-// the most any atom moves before LIGGGHTS re-acquires them.
+// reach every sphere whose surface comes within a kernel support of the sub-box, with the
+// neighbour skin as the most any atom moves before LIGGGHTS re-acquires them.
 void FixSphAle::setup_pre_exchange() {
   if (solver_ || comm->nprocs == 1) return;
   prepare_config();
@@ -397,9 +396,7 @@ void FixSphAle::setup_pre_exchange() {
   // granular pair cutoffs are the sum of the largest radii (of atoms or particle templates)
   body_radius_limit_ = std::max(rmax, 0.5 * (neighbor->cutneighmax - neighbor->skin));
   const double support = sph_ale::WendlandC2(config_.dimension, config_.h()).support();
-  // a sphere's owner also needs every body its film pressure can act between
-  // (sph_ale/film_pressure.hpp: surfaces within a support): 2 r_max + support
-  const double need = (config_.film_pressure ? 2.0 : 1.0) * body_radius_limit_ + support + neighbor->skin;
+  const double need = body_radius_limit_ + support + neighbor->skin;
   if (comm->cutghostuser < need) comm->cutghostuser = need;
 }
 

@@ -1,5 +1,5 @@
 """Falling squares (paper 5.4; issue 3) at CI resolution: dx = 0.02 m (5 particles across
-the square), 3 s (the last second is evaluated), with the example's scene (a 0.1 m square released 5 cm above a
+the square), 4 s (the last second is evaluated: the heavy square settles flat on its film by 2.5 s), with the example's scene (a 0.1 m square released 5 cm above a
 0.5 m x 0.5 m water column, tilted 10 deg, all three degrees of freedom free).
 
 Targets (issue 3): density 500 settles at the Archimedes draft within 2 % in its stable
@@ -14,7 +14,7 @@ import pytest
 from sph_post import squares
 from sph_post.bodies import read_body_csv
 
-SETS = ["numerics.dx=0.02", "numerics.t_end=3.0", "output.progress=false", "output.interval=0.05"]
+SETS = ["numerics.dx=0.02", "numerics.t_end=4.0", "output.progress=false", "output.interval=0.05"]
 
 
 @pytest.fixture(scope="module")
@@ -72,7 +72,7 @@ def test_heavy_square_rests_on_the_bed(runs):
     assert np.abs(lowest).max() < 0.1 * 0.02  # touching the bed (within 0.1 dx)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 561 N/m (dx 0.02), 642 N/m (dx 0.0125): no fluid under the face on the bed")
+@pytest.mark.xfail(strict=True, reason="measured 103 N/m (+5.4 %) over 3-4 s at dx 0.02 with the film pressure, swinging 47-107 N/m between half seconds (561 N/m without it)")
 def test_heavy_square_contact_force_balances_submerged_weight(runs):
     b, m = last_second(runs[2000])
     f = np.asarray(b["contact_fy"])[m].mean()

@@ -17,8 +17,9 @@ below the free surface, measured far from the sphere, displaces the sphere's mas
 sinking one rests on the mesh bottom with the contact force (rho_s - rho_w) g V within
 2 %. At d = 4 dx both are missed (strict xfails below, with the measured numbers): the
 fluid keeps a gap of about one dx from moving bodies (docs/bodies.md), so the spheres float
-high, and no fluid stays under the resting sphere near its contact point, so the bottom
-carries part of the water above it. What is asserted is what holds at this resolution:
+high, and no fluid stays under the resting sphere near its contact point: the film
+pressure (sph_ale/film_pressure.hpp) puts the pressure of the fluid around it there, which
+at d = 4 dx over-reads the buoyancy (the sphere acts larger than it is). What is asserted is what holds at this resolution:
 the light spheres float, at rest, the lighter one higher, with the fluid force equal to
 their weight; the heavy one rests on the mesh bottom (within the contact overlap), and the
 contact force LIGGGHTS measures plus the fluid force the fix applied balance its weight.
@@ -148,8 +149,9 @@ def test_draft_920_within_2_percent(runs):
     assert runs[920]["draft"]["draft"] == pytest.approx(runs[920]["draft"]["archimedes"], rel=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason="d = 4 dx: contact force 54.8 N vs submerged weight 41.1 N (+33 %): "
-                                       "no fluid under the sphere near its contact point")
+@pytest.mark.xfail(strict=True, reason="d = 4 dx: contact force 33.2 N vs submerged weight 41.1 N (-19 %) with the "
+                                       "film pressure under the sphere (+33 % without): the fluid force 49.2 N "
+                                       "over-reads the buoyancy by 20 %")
 def test_contact_force_balances_submerged_weight_within_2_percent(runs):
     r = runs[2000]
     assert r["contact_fz"] == pytest.approx(r["submerged_weight"], rel=0.02)

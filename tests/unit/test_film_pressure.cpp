@@ -89,3 +89,10 @@ TEST(FilmPressure, SlightOverlapOfARestingContactStillCounts) {
   Scene s = make(-0.002);  // the body 2 mm into the bed
   EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity).elements, 1u);
 }
+
+TEST(FilmPressure, NoFilmBetweenTwoBodies) {
+  Scene s = make(0.01);
+  s.E.owner[s.bed] = s.E.add_owner("other body", /*is_body=*/true);
+  EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity).elements, 0u);
+  EXPECT_EQ(s.E.force[s.bed], Vec3::Zero());
+}

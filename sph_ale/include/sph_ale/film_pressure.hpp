@@ -1,5 +1,5 @@
 // Pressure in fluid films thinner than the particles can resolve (a body resting on, or
-// about to touch, a wall or another body).
+// about to touch, a wall).
 //
 // The fluid keeps about dx/2 from every surface, more from moving ones, so where a body
 // comes within a kernel support of another surface no particle stays between them: the
@@ -9,7 +9,7 @@
 // (a flat face: 6.5 times its submerged weight, a sphere: +40 %). Closure: an element b
 // of a body with kernel weight N_b = sum_j 2 w_j W~_bj below the wetted range (dryness
 // d_b = 1 - clamp((N_b - 0.3)/0.2, 0, 1), the same blend as the element loads) that faces
-// an element c of another owner within a kernel support (n_b . n_c < -0.5, c in front of b
+// an element c of a wall within a kernel support (n_b . n_c < -0.5, c in front of b
 // or less than a quarter support behind it: resting contacts overlap a little)
 // is topped up to the film pressure
 //   p_f = max(0, P_w + rho0 g . (x_b - x_w))
@@ -20,7 +20,9 @@
 // (a force between the two solids; the fluid's momentum is not involved, so fluid plus
 // solids still conserve momentum). A dry element with no wetted element on its body (a body
 // out of the water) gets nothing. Dynamic film pressures (squeeze flow in a fast approach)
-// are not modelled.
+// are not modelled, nor films between two bodies: in a pile of disks of 2.5 dx (few wetted
+// elements, the nearest far from the film) such films pushed the disks apart and fed
+// energy in until disks left the tank (examples/liggghts_many_disks).
 #pragma once
 #include <vector>
 
