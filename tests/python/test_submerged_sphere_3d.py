@@ -1,7 +1,7 @@
 """3D fluid loads on a body (issue 3): a sphere (r = 0.075 m, 6 particles across) held
 fixed 0.2 m deep in a 0.4 m cube of still water, dx = 0.025 m, 0.1 s. The fluid force is the
-buoyancy rho g V = 17.34 N. Measured over 0.1 s: mean -0.06 %, single rows -5.4 % to +3.3 %
-(acoustic ringing of the start-up), lateral force up to 3.1 % of it (the Fibonacci surface
+buoyancy rho g V = 17.34 N. Measured over 0.1 s: mean +0.14 %, single rows up to 5.6 % off
+(acoustic ringing of the start-up), lateral force up to 3.3 % of it (the Fibonacci surface
 of the sphere is not symmetric)."""
 import math
 
