@@ -196,6 +196,38 @@ std::vector<double> FixSphAle::all_ranks_rows(const std::vector<double>& mine) c
   return all;
 }
 
+// Every rank's triangles of mesh wall k now, in the order of LIGGGHTS' triangle ids
+// (ids returned); collective.
+std::vector<coupling::Triangle> FixSphAle::gathered_mesh_triangles(std::size_t k, std::vector<int>& ids) {
+  auto* mesh = static_cast<FixMeshSurface*>(modify->find_fix_id(settings_.walls[k].mesh_id.c_str()))->triMesh();
+  const std::vector<coupling::Triangle> local = mesh_triangles(k);
+  std::vector<double> mine;
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    mine.push_back(mesh->id(static_cast<int>(i)));
+    for (const Vec3& p : local[i]) mine.insert(mine.end(), {p.x(), p.y(), p.z()});
+  }
+  std::vector<double> all = all_ranks_rows(mine);
+  sort_rows(all, 10);
+  std::vector<coupling::Triangle> tris;
+  ids.clear();
+  for (std::size_t r = 0; r + 10 <= all.size(); r += 10) {
+    coupling::Triangle t;
+    for (int j = 0; j < 3; ++j) t[j] = Vec3(all[r + 1 + 3 * j], all[r + 2 + 3 * j], all[r + 3 + 3 * j]);
+    tris.push_back(t);
+    ids.push_back(static_cast<int>(all[r]));
+  }
+  return tris;
+}
+
+// Triangles whose centroid lies in this rank's fluid box (each counted by one rank).
+std::vector<char> FixSphAle::triangles_owned(const std::vector<coupling::Triangle>& tris) const {
+  std::vector<char> owned(tris.size(), 1);
+  if (!parallel()) return owned;
+  for (std::size_t i = 0; i < tris.size(); ++i)
+    owned[i] = decomp_->box().contains((tris[i][0] + tris[i][1] + tris[i][2]) / 3.0, dim_);
+  return owned;
+}
+
 // The triangles of a LIGGGHTS mesh now (this rank's, which is all of them on one rank),
 // oriented so that the normal points into the fluid.
 std::vector<coupling::Triangle> FixSphAle::mesh_triangles(std::size_t k) {
@@ -228,34 +260,29 @@ void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
     for (std::size_t i = 0; i < tris.size(); ++i) ids[i] = mesh->id(static_cast<int>(i));
     std::vector<char> owned(tris.size(), 1);
     if (parallel()) {
-      if (mesh->isMoving())
-        fail("wall '" + w.mesh_id + "' moves (fix move/mesh): moving mesh walls run on one MPI rank so far");
       // LIGGGHTS spreads a mesh over the ranks; the fluid of a rank needs every triangle
-      // within a kernel support of its box: all ranks' triangles gathered once, the near
-      // ones kept, and each counted (CSV, summary) by the rank whose box holds its centroid
-      std::vector<double> mine;
-      for (std::size_t i = 0; i < tris.size(); ++i) {
-        mine.push_back(ids[i]);
-        for (const Vec3& p : tris[i]) mine.insert(mine.end(), {p.x(), p.y(), p.z()});
+      // within a kernel support of its box. A static mesh: all ranks' triangles gathered
+      // once, the near ones kept (the fluid's reach, a support, and the film pressure of a
+      // sphere of this rank within a support of the triangle). A moving mesh: all of them,
+      // gathered again at every coupling (a mesh is small next to the fluid). Each triangle
+      // is counted (CSV, summary) by the rank whose box holds its centroid.
+      tris = gathered_mesh_triangles(k, ids);
+      if (!mesh->isMoving()) {
+        const double support = solver_->kernel().support();
+        std::vector<coupling::Triangle> near;
+        std::vector<int> near_ids;
+        for (std::size_t i = 0; i < tris.size(); ++i) {
+          const Vec3 c = (tris[i][0] + tris[i][1] + tris[i][2]) / 3.0;
+          double reach = 0.0;
+          for (const Vec3& p : tris[i]) reach = std::max(reach, (p - c).norm());
+          if (decomp_->box().distance(c, dim_) > body_radius_limit_ + 2.0 * support + reach) continue;
+          near.push_back(tris[i]);
+          near_ids.push_back(ids[i]);
+        }
+        tris = std::move(near);
+        ids = std::move(near_ids);
       }
-      const std::vector<double> all = all_ranks_rows(mine);
-      const double support = solver_->kernel().support();
-      tris.clear();
-      ids.clear();
-      owned.clear();
-      for (std::size_t r = 0; r + 10 <= all.size(); r += 10) {
-        coupling::Triangle t;
-        for (int j = 0; j < 3; ++j) t[j] = Vec3(all[r + 1 + 3 * j], all[r + 2 + 3 * j], all[r + 3 + 3 * j]);
-        const Vec3 c = (t[0] + t[1] + t[2]) / 3.0;
-        double reach = 0.0;
-        for (const Vec3& p : t) reach = std::max(reach, (p - c).norm());
-        // the fluid's reach (a support) and a body's film (a sphere of this rank within a
-        // support of the triangle)
-        if (decomp_->box().distance(c, dim_) > body_radius_limit_ + 2.0 * support + reach) continue;
-        tris.push_back(t);
-        ids.push_back(static_cast<int>(all[r]));
-        owned.push_back(decomp_->box().contains(c, dim_));
-      }
+      owned = triangles_owned(tris);
     }
     meshes_.add(elements, w.mesh_id, tris, config_.dx);
     mesh_triangle_ids_.push_back(std::move(ids));
@@ -513,7 +540,12 @@ void FixSphAle::couple() {
   if (t1 <= t0) return;
   bodies_.begin_interval(t0, t1, end, solver_->elements());
   for (std::size_t k = 0; k < meshes_.size(); ++k)
-    if (mesh_moving_[k]) meshes_.begin_interval(t0, t1, k, mesh_triangles(k), solver_->elements());
+    if (mesh_moving_[k]) {
+      std::vector<int> ids;
+      const std::vector<coupling::Triangle> now = parallel() ? gathered_mesh_triangles(k, ids) : mesh_triangles(k);
+      meshes_.begin_interval(t0, t1, k, now, solver_->elements());
+      if (parallel()) mesh_triangle_owned_[k] = triangles_owned(now);
+    }
   const double eps = 1e-12 * std::max(1.0, t1);
   while (solver_->time() < t1 - eps) {
     solver_->step(0.0, t1 - solver_->time(), &motion_);

@@ -14,8 +14,9 @@
 // atoms and its ghost atoms (the ghost cutoff is raised to reach a sphere's surface within
 // a kernel support of the sub-box), and the element pressure sums (eq. 4) of elements
 // several ranks hold are completed between partner ranks (sph_ale::SharedElementSums), so
-// the owner of an atom holds its complete load. Mesh walls may move (fix move/mesh, on
-// one rank so far); their per-triangle fluid loads go to OUT/mesh_<ID>.csv at every frame.
+// the owner of an atom holds its complete load. Mesh walls may move (fix move/mesh; under
+// mpirun a moving mesh is gathered whole at every coupling); their per-triangle fluid loads
+// go to OUT/mesh_<ID>.csv at every frame.
 #pragma once
 #include <chrono>
 #include <cstdint>
@@ -65,6 +66,8 @@ class FixSphAle : public LAMMPS_NS::Fix {
   void add_mesh_walls(sph_ale::SurfaceElements& elements);
   // This rank's triangles of a mesh wall now (LIGGGHTS' local ones), normals into the fluid.
   std::vector<coupling::Triangle> mesh_triangles(std::size_t wall);
+  std::vector<coupling::Triangle> gathered_mesh_triangles(std::size_t wall, std::vector<int>& ids);
+  std::vector<char> triangles_owned(const std::vector<coupling::Triangle>& tris) const;
   std::vector<double> all_ranks_rows(const std::vector<double>& mine) const;
   // Atoms of the group <-> bodies: new atoms become bodies (fluid inside them removed),
   // atoms gone are deactivated. Returns the kinematics of every body now.

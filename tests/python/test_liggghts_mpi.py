@@ -8,6 +8,8 @@ between ranks that hold the same element. The two ranks split the domain with th
 
 - the floating sphere of examples/liggghts_floating_spheres (3D, d = 0.2 m, 920 kg/m^3,
   dx = 0.05 m, 0.5 s) with the cut through the sphere's centre (x = 0.25 m);
+- examples/liggghts_moving_mesh (a plate moved by fix move/mesh lifts a water column),
+  the cut through the plate and the column;
 - examples/liggghts_many_disks (2D, 264 disks of 2.5 dx rain into the tank, heavy ones
   sink, light ones float and collide, dx = 0.01 m, 0.3 s) with the cut at x = 0.5 m,
   where heavy and light disks meet.
@@ -99,11 +101,29 @@ def test_many_disks_two_ranks_match_one(disks):
     assert len(mb["metrics"]["bodies"]) == len(ma["metrics"]["bodies"]) == 264
 
 
-def test_moving_mesh_under_mpirun_is_refused(liggghts_exe, tmp_path):
+def test_moving_mesh_two_ranks_match_one(liggghts_exe, tmp_path):
+    """The piston of examples/liggghts_moving_mesh (a fix move/mesh plate lifting a water
+    column, 0.25 s) with the processor grid 2 x 1 x 1 cutting the plate and the column: the
+    moving mesh is gathered whole on every rank at each coupling."""
     example = ROOT / "examples" / "liggghts_moving_mesh"
-    cp, log, _ = liggghts.run_liggghts(liggghts_exe, example / "in.piston", tmp_path,
-                                       {"stl": example / "plate.stl"}, ranks=2, timeout=300,
-                                       check=False, screen="screen.txt")
-    text = log + (tmp_path / "screen.txt").read_text(errors="replace") + cp.stdout + cp.stderr
-    assert cp.returncode != 0
-    assert "fix sph/ale: wall 'plate' moves (fix move/mesh): moving mesh walls run on one MPI rank so far" in text
+    loads = {}
+    for ranks in (1, 2):
+        out = tmp_path / f"np{ranks}"
+        liggghts.run_liggghts(liggghts_exe, example / "in.piston", out,
+                              {"stl": example / "plate.stl", "steps": 500, "px": ranks, "py": 1, "pz": 1},
+                              ranks=ranks, expect=("summary.json", "mesh_plate.csv"), timeout=600,
+                              screen="screen.txt")
+        rows = np.genfromtxt(out / "mesh_plate.csv", delimiter=",", names=True)
+        summary = json.loads((out / "summary.json").read_text())
+        loads[ranks] = (rows, summary)
+    (a, sa), (b, sb) = loads[1], loads[2]
+    assert sb["mpi_ranks"] == 2
+    assert len(a) == len(b) > 2
+    np.testing.assert_array_equal(a["triangle"], b["triangle"])
+    scale = np.max(np.abs(a["fz"]))
+    assert scale > 10.0  # the column's weight, 0.2^3 m^3 of water: 78.5 N on two triangles
+    dev = np.max(np.abs(a["fz"] - b["fz"])) / scale
+    print(f"moving mesh: largest triangle load deviation np2 vs np1 {dev:.1e} of {scale:.1f} N")
+    assert dev < 1e-9
+    np.testing.assert_allclose(sb["metrics"]["walls"]["plate"]["force_N"], sa["metrics"]["walls"]["plate"]["force_N"],
+                               rtol=1e-9, atol=1e-9 * scale)
