@@ -526,7 +526,7 @@ void Solver::compute_element_loads() {
     element_load_pressure_[b] = load_pressure;
   }
   if (config_.film_pressure)
-    film_ = apply_film_pressure(E, element_weight_, element_load_pressure_, element_grid_, kernel_.support(), config_.rho0, config_.gravity);
+    film_ = apply_film_pressure(E, element_weight_, element_load_pressure_, element_grid_, kernel_.support(), config_.rho0, config_.gravity, film_work_);
 }
 
 void Solver::rhs(double t, int stage, BoundaryMotion* motion) {

@@ -17,6 +17,7 @@ struct Scene {
   sph_ale::SurfaceElements E;
   std::vector<double> weight, load;
   sph_ale::CellGrid grid;
+  sph_ale::FilmPressureWorkspace work;
   std::size_t dry = 0, wet = 0, bed = 0;
 };
 
@@ -45,7 +46,7 @@ Scene make(double gap, double dry_weight = 0.0, double dry_load = 0.0) {
 
 TEST(FilmPressure, DryElementFacingTheBedCarriesTheHydrostaticPressure) {
   Scene s = make(0.01);
-  const auto stats = sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity);
+  const auto stats = sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity, s.work);
   const double p = 5000.0 + kRho * 9.81 * 0.05;  // 0.05 m below the wetted element
   EXPECT_EQ(stats.elements, 1u);
   EXPECT_NEAR(stats.max_pressure, p, 1e-9);
@@ -58,7 +59,7 @@ TEST(FilmPressure, DryElementFacingTheBedCarriesTheHydrostaticPressure) {
 TEST(FilmPressure, TopsUpWhatTheFewParticlesCarry) {
   // partly wet (N = 0.4: dryness 0.5) with 1000 Pa of fluid load already
   Scene s = make(0.01, 0.4, 1000.0);
-  sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity);
+  sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity, s.work);
   const double p = 5000.0 + kRho * 9.81 * 0.05;
   EXPECT_NEAR(s.E.force[s.dry].y(), 0.02 * 1000.0 + 0.5 * 0.02 * (p - 1000.0), 1e-9);
 }
@@ -66,33 +67,33 @@ TEST(FilmPressure, TopsUpWhatTheFewParticlesCarry) {
 TEST(FilmPressure, ResolvedGapsWetElementsAndBodiesOutOfTheWaterGetNothing) {
   {  // the bed beyond a support
     Scene s = make(0.07);
-    EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity).elements, 0u);
+    EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity, s.work).elements, 0u);
     EXPECT_EQ(s.E.force[s.bed], Vec3::Zero());
   }
   {  // fluid under the element
     Scene s = make(0.01, 1.0, 4000.0);
-    EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity).elements, 0u);
+    EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity, s.work).elements, 0u);
   }
   {  // no wetted element on the body
     Scene s = make(0.01);
     s.weight[s.wet] = 0.0;
-    EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity).elements, 0u);
+    EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity, s.work).elements, 0u);
   }
   {  // a wall that does not face the element (perpendicular)
     Scene s = make(0.01);
     s.E.n[s.bed] = Vec3(1, 0, 0);
-    EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity).elements, 0u);
+    EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity, s.work).elements, 0u);
   }
 }
 
 TEST(FilmPressure, SlightOverlapOfARestingContactStillCounts) {
   Scene s = make(-0.002);  // the body 2 mm into the bed
-  EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity).elements, 1u);
+  EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity, s.work).elements, 1u);
 }
 
 TEST(FilmPressure, NoFilmBetweenTwoBodies) {
   Scene s = make(0.01);
   s.E.owner[s.bed] = s.E.add_owner("other body", /*is_body=*/true);
-  EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity).elements, 0u);
+  EXPECT_EQ(sph_ale::apply_film_pressure(s.E, s.weight, s.load, s.grid, kSupport, kRho, kGravity, s.work).elements, 0u);
   EXPECT_EQ(s.E.force[s.bed], Vec3::Zero());
 }

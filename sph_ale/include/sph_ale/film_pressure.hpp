@@ -36,11 +36,17 @@ struct FilmPressureStats {
   double max_pressure = 0.0;  // Pa
 };
 
+// Scratch arrays kept between calls (no allocation in a step once they have grown).
+struct FilmPressureWorkspace {
+  std::vector<std::size_t> wet_start, wet;  // wetted body elements grouped by owner (CSR)
+};
+
 // Adds the film loads to E.force. weight[b] = N_b, load_pressure[b] = the pressure of its
 // fluid load (E.force[b] = -s_b load_pressure[b] n_b); E.pressure_shepard holds the
 // Shepard pressures; grid holds E.x with cells of at least `support`.
 FilmPressureStats apply_film_pressure(SurfaceElements& E, const std::vector<double>& weight,
                                       const std::vector<double>& load_pressure, const CellGrid& grid,
-                                      double support, double rho0, const Vec3& gravity);
+                                      double support, double rho0, const Vec3& gravity,
+                                      FilmPressureWorkspace& work);
 
 }  // namespace sph_ale

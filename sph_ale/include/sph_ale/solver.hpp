@@ -168,6 +168,7 @@ class Solver {
   std::vector<double> element_weight_;  // N_b = sum_j 2 w_j W~_bj of the last stage
   std::vector<double> element_load_pressure_;  // pressure of each element's fluid load
   FilmPressureStats film_;
+  FilmPressureWorkspace film_work_;
 
   DomainDecomposition* decomp_ = nullptr;
   ElementReduction element_reduction_;
