@@ -181,21 +181,6 @@ sph_ale::SimConfig FixSphAle::fluid_config() {
   return cfg;
 }
 
-// Every rank's values concatenated on every rank, in rank order (set-up only).
-std::vector<double> FixSphAle::all_ranks_rows(const std::vector<double>& mine) const {
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
-  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  int total = 0;
-  for (int r = 0; r < comm->nprocs; ++r) {
-    displs[r] = total;
-    total += counts[r];
-  }
-  std::vector<double> all(total);
-  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, world);
-  return all;
-}
-
 // Every rank's triangles of mesh wall k now, in the order of LIGGGHTS' triangle ids
 // (ids returned); collective.
 std::vector<coupling::Triangle> FixSphAle::gathered_mesh_triangles(std::size_t k, std::vector<int>& ids) {
@@ -206,7 +191,7 @@ std::vector<coupling::Triangle> FixSphAle::gathered_mesh_triangles(std::size_t k
     mine.push_back(mesh->id(static_cast<int>(i)));
     for (const Vec3& p : local[i]) mine.insert(mine.end(), {p.x(), p.y(), p.z()});
   }
-  std::vector<double> all = all_ranks_rows(mine);
+  std::vector<double> all = sph_ale::gather_to_all(world, mine);
   sort_rows(all, 10);
   std::vector<coupling::Triangle> tris;
   ids.clear();
@@ -307,11 +292,11 @@ std::vector<Kinematics> FixSphAle::sync_bodies() {
   std::vector<Kinematics> now(bodies_.size());
   for (std::size_t k = 0; k < bodies_.size(); ++k) now[k] = bodies_.kinematics(k);
   std::vector<std::size_t> added;
-  std::unordered_set<long long> visited;  // a ghost may be a periodic image of another
   for (int i = 0; i < nall; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
     const long long tag = atom->tag[i];
-    if (!visited.insert(tag).second) continue;
+    auto it = body_of_tag_.find(tag);
+    if (it != body_of_tag_.end() && seen[it->second]) continue;  // a periodic image of a ghost
     Kinematics k;
     k.x = Vec3(x[i][0], x[i][1], dim_ == 3 ? x[i][2] : 0.0);
     k.v = Vec3(v[i][0], v[i][1], dim_ == 3 ? v[i][2] : 0.0);
@@ -324,7 +309,6 @@ std::vector<Kinematics> FixSphAle::sync_bodies() {
         << "template then); start a new run after inserting larger atoms";
       fail_local(m.str());
     }
-    auto it = body_of_tag_.find(tag);
     if (it == body_of_tag_.end()) {
       if (2.0 * r < 2.0 * config_.dx) {
         std::ostringstream m;

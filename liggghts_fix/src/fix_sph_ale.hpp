@@ -68,7 +68,6 @@ class FixSphAle : public LAMMPS_NS::Fix {
   std::vector<coupling::Triangle> mesh_triangles(std::size_t wall);
   std::vector<coupling::Triangle> gathered_mesh_triangles(std::size_t wall, std::vector<int>& ids);
   std::vector<char> triangles_owned(const std::vector<coupling::Triangle>& tris) const;
-  std::vector<double> all_ranks_rows(const std::vector<double>& mine) const;
   // Atoms of the group <-> bodies: new atoms become bodies (fluid inside them removed),
   // atoms gone are deactivated. Returns the kinematics of every body now.
   std::vector<coupling::Kinematics> sync_bodies();

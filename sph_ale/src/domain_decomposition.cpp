@@ -242,15 +242,20 @@ long long DomainDecomposition::sum(long long value) const {
   return value;
 }
 
-std::vector<double> gather_to_root(MPI_Comm comm, const std::vector<double>& mine) {
+namespace {
+// Concatenates every rank's values on rank 0 (to_all: on every rank) in rank order.
+std::vector<double> concatenate(MPI_Comm comm, const std::vector<double>& mine, bool to_all) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
   int count = static_cast<int>(mine.size());
   std::vector<int> counts(size), displs(size);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  if (to_all)
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  else
+    MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
   std::vector<double> all;
-  if (rank == 0) {
+  if (to_all || rank == 0) {
     int total = 0;
     for (int r = 0; r < size; ++r) {
       displs[r] = total;
@@ -258,8 +263,20 @@ std::vector<double> gather_to_root(MPI_Comm comm, const std::vector<double>& min
     }
     all.resize(total);
   }
-  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm);
+  if (to_all)
+    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
+  else
+    MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm);
   return all;
+}
+}  // namespace
+
+std::vector<double> gather_to_root(MPI_Comm comm, const std::vector<double>& mine) {
+  return concatenate(comm, mine, false);
+}
+
+std::vector<double> gather_to_all(MPI_Comm comm, const std::vector<double>& mine) {
+  return concatenate(comm, mine, true);
 }
 
 Particles DomainDecomposition::gather(const Particles& P, std::size_t n_owned) const {

@@ -85,6 +85,8 @@ class DomainDecomposition {
 
 // Every rank's values concatenated on rank 0 in rank order (empty elsewhere); collective.
 std::vector<double> gather_to_root(MPI_Comm comm, const std::vector<double>& mine);
+// The same on every rank (set-up data only: a global gather).
+std::vector<double> gather_to_all(MPI_Comm comm, const std::vector<double>& mine);
 
 // MPI_Init when launched by mpirun (Open MPI or PMIx environment), nothing otherwise;
 // returns true when MPI is running with more than one rank.
