@@ -180,6 +180,18 @@ void DomainDecomposition::exchange_halo(Particles& P, std::size_t n_owned) {
               });
 }
 
+void DomainDecomposition::exchange_halo_transport(Particles& P, std::size_t n_owned) {
+  std::size_t next = n_owned;
+  exchange<3>(halo_send_,
+              [&](std::size_t i, double* b) {
+                for (int d = 0; d < 3; ++d) b[d] = P.u0[i][d];
+              },
+              [&](std::size_t k, std::size_t count, const double* b) {
+                if (count != halo_recv_count_[k]) throw std::logic_error("halo transport: count mismatch");
+                for (std::size_t j = 0; j < count; ++j, ++next) P.u0[next] = Vec3(b[3 * j], b[3 * j + 1], b[3 * j + 2]);
+              });
+}
+
 void DomainDecomposition::exchange_halo_gradients(Particles& P, std::vector<double>& p_spread,
                                                   std::vector<double>& u_spread, std::size_t n_owned) {
   constexpr int N = 3 + 9 + 2;

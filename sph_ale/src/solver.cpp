@@ -11,6 +11,7 @@
 #include "sph_ale/film_pressure.hpp"
 #include "sph_ale/fluid_init.hpp"
 #include "sph_ale/rk3.hpp"
+#include "sph_ale/wall_gap_closure.hpp"
 #include "sph_ale/wall_geometry.hpp"
 
 namespace sph_ale {
@@ -44,6 +45,7 @@ Solver::Solver(const SimConfig& config)
   eos_.rho0 = config_.rho0;
   eos_.c0 = config_.c0;
   eos_.gamma = config_.gamma;
+  lattice_factor_ = lattice_wall_factor(kernel_, config_.dx, config_.dimension);
 
   fill_fluid_blocks(config_, eos_, particles_);
   if (particles_.size() == 0 && !config_.blocks.empty()) throw std::invalid_argument("the fluid blocks hold no particle at this dx");
@@ -106,7 +108,7 @@ void Solver::update_derived() {
     P.p[i] = eos_.pressure(P.rho[i]);
     P.c[i] = eos_.sound_speed(P.rho[i]);
     P.u[i] = P.mom[i] / P.m[i];
-    P.u0[i] = P.u[i];  // Lagrangian transport; an ALE shifting correction goes here
+    P.u0[i] = P.u[i];  // Lagrangian transport; the wall gap closure corrects it beside walls
   }
 }
 
@@ -217,6 +219,7 @@ void Solver::compute_wall_factors() {
   Particles& P = particles_;
   const std::size_t n = owned();
   constexpr int kMaxClusters = 4;
+  const double gap_closure = config_.wall_gap_closure;
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k0 = wall_start_[i], k1 = wall_start_[i + 1];
@@ -286,6 +289,15 @@ void Solver::compute_wall_factors() {
     const double residual = (gamma - beta_fit).norm() * kernel_.h();
     const double omega = std::clamp((0.1 - residual) / 0.05, 0.0, 1.0);
     wall_omega_[i] = omega;
+    // wall gap closure (wall_gap_closure.hpp): towards the walls it sits too far from
+    if (gap_closure > 0.0 && omega > 0.0) {
+      Vec3 pull = Vec3::Zero();
+      for (int c = 0; c < nc; ++c) pull += std::max(f(c) - lattice_factor_, 0.0) * beta[c];
+      pull *= kernel_.h();
+      const double size = pull.norm();
+      if (size > 1.0) pull /= size;
+      P.u0[i] = P.u[i] - (gap_closure * eos_.c0 * omega) * pull;
+    }
     if (config_.wall_renormalisation) {
       if (omega > 0.0)
         wall_renorm_[i] = omega * wall_renormalisation_matrix(i, t_pairs) + (1.0 - omega) * Mat3::Identity();
@@ -533,7 +545,8 @@ void Solver::rhs(double t, int stage, BoundaryMotion* motion) {
   if (motion) motion->set_stage(t, stage, elements_);
   if (decomp_) decomp_->exchange_halo(particles_, n_owned_);
   update_derived();
-  build_neighbours();
+  build_neighbours();  // and the wall factors, which set u0 beside walls (gap closure)
+  if (decomp_ && config_.wall_gap_closure > 0.0) decomp_->exchange_halo_transport(particles_, n_owned_);
   if (config_.order >= 2) compute_gradients();
   compute_fluxes();
   compute_element_loads();

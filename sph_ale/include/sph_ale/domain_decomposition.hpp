@@ -55,6 +55,8 @@ class DomainDecomposition {
   void exchange_halo(Particles& P, std::size_t n_owned);
   // Fills the halo's MUSCL gradients and spreads from their owners (same order as the
   // last exchange_halo).
+  // Transport velocities u0 of the halo particles from their owners (when they differ from u).
+  void exchange_halo_transport(Particles& P, std::size_t n_owned);
   void exchange_halo_gradients(Particles& P, std::vector<double>& p_spread,
                                std::vector<double>& u_spread, std::size_t n_owned);
 
