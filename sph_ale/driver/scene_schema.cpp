@@ -146,10 +146,10 @@ const std::vector<KeySpec>& keys() {
                       "the pressure of the fluid around them (unresolved film; a force between "
                       "the two solids)",
        .set = [](Target& t, const Value& v) { t.cfg.film_pressure = v.boolean; }},
-      {.path = "numerics.wall_gap_closure", .type = T::Number, .default_text = "0.03",
-       .description = "coefficient kappa of the wall gap closure: particles that sit farther "
-                      "from a wall than their kernel truncation says move towards it at up to "
-                      "kappa c0 (ALE transport velocity); 0 = off", .min = 0.0,
+      {.path = "numerics.wall_gap_closure", .type = T::Number, .default_text = "0",
+       .description = "coefficient kappa of the wall gap closure: fluid particles of the first "
+                      "row that sit farther than dx/2 from a wall move towards it at up to kappa c0 "
+                      "(ALE transport velocity); 0 = off", .min = 0.0,
        .set = [](Target& t, const Value& v) { t.cfg.wall_gap_closure = v.number; }},
       {.path = "numerics.wall_min_pressure", .type = T::Number, .default_text = "-1e30", .unit = "Pa",
        .description = "lower bound of the wall pressure P* (walls do not pull below it); "

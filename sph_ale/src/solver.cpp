@@ -45,7 +45,7 @@ Solver::Solver(const SimConfig& config)
   eos_.rho0 = config_.rho0;
   eos_.c0 = config_.c0;
   eos_.gamma = config_.gamma;
-  lattice_factor_ = lattice_wall_factor(kernel_, config_.dx, config_.dimension);
+  lattice_neighbours_ = static_cast<double>(lattice_neighbour_count(config_.dx, kernel_.support(), config_.dimension));
 
   fill_fluid_blocks(config_, eos_, particles_);
   if (particles_.size() == 0 && !config_.blocks.empty()) throw std::invalid_argument("the fluid blocks hold no particle at this dx");
@@ -289,14 +289,30 @@ void Solver::compute_wall_factors() {
     const double residual = (gamma - beta_fit).norm() * kernel_.h();
     const double omega = std::clamp((0.1 - residual) / 0.05, 0.0, 1.0);
     wall_omega_[i] = omega;
-    // wall gap closure (wall_gap_closure.hpp): towards the walls it sits too far from
-    if (gap_closure > 0.0 && omega > 0.0) {
-      Vec3 pull = Vec3::Zero();
-      for (int c = 0; c < nc; ++c) pull += std::max(f(c) - lattice_factor_, 0.0) * beta[c];
-      pull *= kernel_.h();
-      const double size = pull.norm();
-      if (size > 1.0) pull /= size;
-      P.u0[i] = P.u[i] - (gap_closure * eos_.c0 * omega) * pull;
+    // wall gap closure (wall_gap_closure.hpp): first-row particles farther than dx/2 from
+    // their nearest element move towards it
+    const double fill = static_cast<double>(pair_start_[i + 1] - pair_start_[i]) / lattice_neighbours_;
+    const double held = std::clamp((fill - 0.25) / 0.25, 0.0, 1.0);
+    if (gap_closure > 0.0 && held > 0.0) {
+      std::size_t nearest = wall_b_[k0];
+      double best = 1e300;
+      for (std::size_t k = k0; k < k1; ++k) {
+        const double r2 = (elements_.x[wall_b_[k]] - P.x[i]).squaredNorm();
+        if (r2 < best) { best = r2; nearest = wall_b_[k]; }
+      }
+      bool facing = false;  // in a film between two solids: the film pressure's business
+      for (std::size_t k = k0; k < k1 && !facing; ++k) {
+        const std::size_t b = wall_b_[k];
+        facing = elements_.n[b].dot(elements_.n[nearest]) < -0.5 &&
+                 (P.x[i] - elements_.x[b]).dot(elements_.n[b]) < 1.5 * config_.dx;
+      }
+      const WallGap g = facing ? WallGap{} : first_row_gap(P.x[i], elements_.x[nearest], elements_.n[nearest], config_.dx,
+                                      [&](auto&& f) {
+                                        for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k)
+                                          f(P.x[pair_j_[k]]);
+                                      });
+      if (g.gap > 0.0)
+        P.u0[i] = P.u[i] - (gap_closure * eos_.c0 * held * std::min(g.gap / kernel_.h(), 1.0)) * g.normal;
     }
     if (config_.wall_renormalisation) {
       if (omega > 0.0)

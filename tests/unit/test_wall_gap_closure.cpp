@@ -1,29 +1,40 @@
-// Wall gap closure (sph_ale/wall_gap_closure.hpp): particles that sit farther from a wall
-// than a lattice would move towards it with the ALE transport velocity; the scheme stays
-// conservative.
+// Wall gap closure (sph_ale/wall_gap_closure.hpp): first-row particles farther than dx/2
+// from a wall move towards it with the ALE transport velocity; the scheme stays conservative.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
-#include "sph_ale/kernel.hpp"
 #include "sph_ale/solver.hpp"
 #include "sph_ale/wall_gap_closure.hpp"
 
 using namespace sph_ale;
 
-TEST(WallGapClosure, LatticeFactorMatchesAnIndependentSum) {
-  // gamma.n / beta for the first row, computed separately with numpy (lattice sum over
-  // 6 rows, wall integral with 6000 points): 0.4212 / 0.4071 (2D), 0.4296 / 0.4130 (3D)
-  for (double dx : {1.0, 0.01}) {
-    EXPECT_NEAR(lattice_wall_factor(WendlandC2(2, 1.5 * dx), dx, 2), 1.0346, 5e-4);
-    EXPECT_NEAR(lattice_wall_factor(WendlandC2(3, 1.5 * dx), dx, 3), 1.0402, 5e-4);
-  }
-  // the lattice sum tends to the integral as the kernel covers more particles
-  // (measured 1.0143 at h = 3 dx, 1.0041 at h = 6 dx)
-  EXPECT_NEAR(lattice_wall_factor(WendlandC2(2, 6.0), 1.0, 2), 1.0, 0.006);
-  EXPECT_NEAR(lattice_wall_factor(WendlandC2(3, 6.0), 1.0, 3), 1.0, 0.006);
+TEST(WallGapClosure, OnlyFirstRowParticlesFartherThanHalfASpacingHaveAGap) {
+  const double dx = 0.1;
+  const Vec3 xb(0.0, 0.0, 0.0), nb(0.0, 1.0, 0.0);  // a wall element at y = 0, fluid above
+  auto gap_with = [&](const Vec3& xi, std::vector<Vec3> neighbours) {
+    return first_row_gap(xi, xb, nb, dx, [&](auto&& f) { for (const Vec3& x : neighbours) f(x); });
+  };
+  const Vec3 xi(0.02, 0.14, 0.0);  // 1.4 dx above the wall
+  const WallGap g = gap_with(xi, {Vec3(0.12, 0.14, 0.0), Vec3(0.02, 0.24, 0.0)});  // beside and above
+  EXPECT_NEAR(g.gap, 0.09, 1e-12);
+  EXPECT_EQ(g.normal, nb);
+  // a particle between it and the wall (nearer by more than dx/2, within dx of its normal line)
+  EXPECT_EQ(gap_with(xi, {Vec3(0.07, 0.05, 0.0)}).gap, 0.0);
+  // one nearer the wall but off to the side does not shield it, nor one only slightly nearer
+  EXPECT_NEAR(gap_with(xi, {Vec3(0.14, 0.05, 0.0), Vec3(0.02, 0.10, 0.0)}).gap, 0.09, 1e-12);
+  // at dx/2 or nearer: no gap
+  EXPECT_EQ(gap_with(Vec3(0.0, 0.05, 0.0), {}).gap, 0.0);
+  EXPECT_EQ(gap_with(Vec3(0.0, 0.03, 0.0), {}).gap, 0.0);
+}
+
+TEST(WallGapClosure, LatticeNeighbourCount) {
+  // lattice points with 0 < r < 3 dx (h = 1.5 dx), counted by hand: 24 in 2D, 92 in 3D
+  EXPECT_EQ(lattice_neighbour_count(1.0, 3.0, 2), 24);
+  EXPECT_EQ(lattice_neighbour_count(1.0, 3.0, 3), 92);
 }
 
 namespace {

@@ -67,10 +67,10 @@ struct SimConfig {
   // size of the correction; false keeps the scheme exactly conservative.
   bool wall_renormalisation = true;
   bool film_pressure = true;  // pressure in unresolved films between solids (film_pressure.hpp)
-  // Wall gap closure (wall_gap_closure.hpp): particles that sit farther from a wall than
-  // their kernel truncation says move towards it at up to kappa c0 (ALE transport
-  // velocity). kappa; 0 = off (the Lagrangian scheme).
-  double wall_gap_closure = 0.03;
+  // Wall gap closure (wall_gap_closure.hpp): first-row particles farther than dx/2 from
+  // a wall move towards it at up to kappa c0 (ALE transport velocity). kappa; 0 = off
+  // (the Lagrangian scheme).
+  double wall_gap_closure = 0.0;
   // Lower bound of the partial-Riemann wall pressure P*: a wall pushes but does not pull
   // fluid below this (gauge) pressure. Off by default: a floor at 0 Pa changed the wedge
   // force by 2 % only and made the dam break at cfl = 3 blow up (tests/python/test_stability.py).

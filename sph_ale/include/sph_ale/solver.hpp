@@ -181,7 +181,7 @@ class Solver {
   double max_penetration_depth_ = 0.0;
   double max_signal_ = 0.0, max_accel_ = 0.0;
   double max_speed_seen_ = 0.0;
-  double lattice_factor_ = 1.0;  // wall factor of a lattice at rest (wall_gap_closure.hpp)
+  double lattice_neighbours_ = 1.0;  // neighbours within a support on the initial lattice
 };
 
 }  // namespace sph_ale
