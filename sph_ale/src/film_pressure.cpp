@@ -6,10 +6,9 @@
 namespace sph_ale {
 
 namespace {
-constexpr double kDryBelow = 0.3, kWetRange = 0.2;  // the load blend of compute_element_loads
-constexpr double kFacing = -0.5;                    // n_b . n_c below this: the surfaces face each other
+constexpr double kFacing = -0.5;  // n_b . n_c below this: the surfaces face each other
 
-double dryness(double weight) { return 1.0 - std::clamp((weight - kDryBelow) / kWetRange, 0.0, 1.0); }
+double dryness(double weight) { return 1.0 - element_wetness(weight); }
 }  // namespace
 
 FilmPressureStats apply_film_pressure(SurfaceElements& E, const std::vector<double>& weight,

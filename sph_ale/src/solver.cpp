@@ -547,7 +547,7 @@ void Solver::compute_element_loads() {
     E.pressure_shepard[b] = norm > 0.0 ? E.pressure[b] / norm : 0.0;
     double load_pressure = E.pressure[b];
     if (local_load && norm > 0.0) {
-      const double wet = std::clamp((norm - 0.3) / 0.2, 0.0, 1.0);
+      const double wet = element_wetness(norm);
       load_pressure = E.pressure[b] / (wet * norm + (1.0 - wet));
     }
     E.force[b] = -E.area[b] * load_pressure * E.n[b];

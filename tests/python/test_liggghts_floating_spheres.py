@@ -16,8 +16,9 @@ Targets (issue 4): floating spheres settle at the Archimedes draft within 2 % (t
 below the free surface, measured far from the sphere, displaces the sphere's mass); the
 sinking one rests on the mesh bottom with the contact force (rho_s - rho_w) g V within
 2 %. At d = 4 dx both are missed (strict xfails below, with the measured numbers): the
-fluid keeps a gap of about one dx from moving bodies (docs/bodies.md), so the spheres float
-high, and no fluid stays under the resting sphere near its contact point: the film
+fluid keeps a gap from moving bodies (docs/bodies.md; the scene's wall gap closure narrows
+it: drafts -21 / -13 % instead of -35 / -23 % at 4 dx, -8.4 / -1.7 % at 6 dx), so the
+spheres float high, and no fluid stays under the resting sphere near its contact point: the film
 pressure (sph_ale/film_pressure.hpp) puts the pressure of the fluid around it there, which
 at d = 4 dx over-reads the buoyancy (the sphere acts larger than it is). What is asserted is what holds at this resolution:
 the light spheres float, at rest, the lighter one higher, with the fluid force equal to
@@ -137,20 +138,20 @@ def test_resting_sphere_force_balance(runs):
     assert r["contact_fz"] + r["fluid_fz"] == pytest.approx(r["weight"], rel=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason="d = 4 dx: floats high, draft 0.065 m vs Archimedes 0.100 m (-35 %); "
-                                       "the fluid keeps about one dx from the moving sphere")
+@pytest.mark.xfail(strict=True, reason="d = 4 dx: floats high, draft 0.079 m vs Archimedes 0.100 m (-21 %; -35 % "
+                                       "without the wall gap closure; -8.4 % at d = 6 dx)")
 def test_draft_500_within_2_percent(runs):
     assert runs[500]["draft"]["draft"] == pytest.approx(runs[500]["draft"]["archimedes"], rel=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason="d = 4 dx: floats high, draft 0.128 m vs Archimedes 0.165 m (-23 %); "
-                                       "the fluid keeps about one dx from the moving sphere")
+@pytest.mark.xfail(strict=True, reason="d = 4 dx: floats high, draft 0.144 m vs Archimedes 0.165 m (-13 %; -23 % "
+                                       "without the wall gap closure; -1.7 % at d = 6 dx)")
 def test_draft_920_within_2_percent(runs):
     assert runs[920]["draft"]["draft"] == pytest.approx(runs[920]["draft"]["archimedes"], rel=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason="d = 4 dx: contact force 33.2 N vs submerged weight 41.1 N (-19 %) with the "
-                                       "film pressure under the sphere (+33 % without): the fluid force 49.2 N "
+@pytest.mark.xfail(strict=True, reason="d = 4 dx: contact force 32.5 N vs submerged weight 41.1 N (-21 %) with the "
+                                       "film pressure under the sphere (+33 % without): the fluid force 49.5 N "
                                        "over-reads the buoyancy by 20 %")
 def test_contact_force_balances_submerged_weight_within_2_percent(runs):
     r = runs[2000]

@@ -5,6 +5,7 @@
 // and its load on the owner (eq. 5) F_b = - s_b P_b n_b. The same partial-Riemann values
 // enter the fluid momentum, so fluid and walls exchange momentum exactly.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -51,5 +52,10 @@ struct SurfaceElements {
     return f;
   }
 };
+
+// Wetted fraction of an element from its kernel sum N_b = sum_j 2 w_j W~_bj (~1 on a flat
+// wetted wall): 0 at N_b <= 0.3 (contact lines, droplets), 1 at N_b >= 0.5, linear between.
+// Blends the element's load (solver.cpp) and marks dry elements (film_pressure.cpp).
+inline double element_wetness(double weight) { return std::clamp((weight - 0.3) / 0.2, 0.0, 1.0); }
 
 }  // namespace sph_ale
