@@ -53,10 +53,10 @@ class DomainDecomposition {
   // Appends halo copies (x, w, m, mom) of the neighbours' particles near this box to P,
   // after its n_owned owned particles; remembers who sent what for the gradients.
   void exchange_halo(Particles& P, std::size_t n_owned);
-  // Fills the halo's MUSCL gradients and spreads from their owners (same order as the
-  // last exchange_halo).
   // Transport velocities u0 of the halo particles from their owners (when they differ from u).
   void exchange_halo_transport(Particles& P, std::size_t n_owned);
+  // Fills the halo's MUSCL gradients and spreads from their owners (same order as the
+  // last exchange_halo).
   void exchange_halo_gradients(Particles& P, std::vector<double>& p_spread,
                                std::vector<double>& u_spread, std::size_t n_owned);
 

@@ -140,6 +140,7 @@ class Solver {
   void rhs(double t, int stage, BoundaryMotion* motion);
   PrimitiveState wall_side_state(std::size_t i, const Vec3& at) const;
   void compute_wall_factors();
+  void apply_wall_gap_closure();
   std::size_t enforce_impermeability();
   Mat3 wall_renormalisation_matrix(std::size_t i, const Mat3& t_pairs) const;
 

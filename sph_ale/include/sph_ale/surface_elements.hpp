@@ -58,4 +58,8 @@ struct SurfaceElements {
 // Blends the element's load (solver.cpp) and marks dry elements (film_pressure.cpp).
 inline double element_wetness(double weight) { return std::clamp((weight - 0.3) / 0.2, 0.0, 1.0); }
 
+// Two surfaces face each other (a film between two solids) when their normals into the
+// fluid are more than 120 deg apart. Used by the film pressure and the wall gap closure.
+inline bool surfaces_face(const Vec3& n_a, const Vec3& n_b) { return n_a.dot(n_b) < -0.5; }
+
 }  // namespace sph_ale

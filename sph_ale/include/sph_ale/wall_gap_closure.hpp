@@ -11,10 +11,10 @@
 // N_i the particle's fluid neighbours, N_lat those of a full support on the lattice: a
 // particle with half a support of fluid or more (beside a wall, also at the waterline) is
 // held, one with a quarter or less (a drop, a jet leaving a wall) is not. Never away
-// from a wall (the wall pressure pushes an approaching particle back); not in a film between two solids (an
-// element facing the nearest one, n.n_b < -0.5, within 1.5 dx of the particle): pulled
-// into the gap under a sinking square, the particles held it 0.6 dx above the bed (the
-// film there is film_pressure.hpp's).
+// from a wall (the wall pressure pushes an approaching particle back); not in a film
+// between two solids (an element facing the nearest one, surfaces_face(), within 1.5 dx
+// of the particle): pulled into the gap under a sinking square, the particles held it
+// 0.6 dx above the bed (the film there is film_pressure.hpp's). Solver::apply_wall_gap_closure.
 // A geometric distance rather than the consistency factor: f_k measured the gap on flat
 // walls, but beside a convex body (a sphere of 6 dx) it pulled the fluid in too far and
 // the spheres floated 7-16 % deep.
