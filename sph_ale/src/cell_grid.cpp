@@ -6,9 +6,11 @@
 
 namespace sph_ale {
 
-void CellGrid::configure(int dimension, const Vec3& lo, const Vec3& hi, double cell_size) {
+void CellGrid::configure(int dimension, const Vec3& lo, const Vec3& hi, double cell_size, int reach) {
   if (!(cell_size > 0.0)) throw std::invalid_argument("CellGrid: cell size must be positive");
+  if (reach < 1) throw std::invalid_argument("CellGrid: reach must be at least 1 cell");
   dimension_ = dimension;
+  reach_ = reach;
   lo_ = lo;
   cell_size_ = cell_size;
   inv_cell_ = 1.0 / cell_size;
@@ -30,6 +32,7 @@ void CellGrid::build(const std::vector<Vec3>& points) {
   const std::size_t n = points.size();
   cell_index_.resize(n);
   sorted_.resize(n);
+  sorted_x_.resize(n);
   std::fill(start_.begin(), start_.end(), 0);
   for (std::size_t i = 0; i < n; ++i) {
     const auto c = cell_of(points[i]);
@@ -40,7 +43,11 @@ void CellGrid::build(const std::vector<Vec3>& points) {
   for (std::size_t k = 1; k < start_.size(); ++k) start_[k] += start_[k - 1];
   // stable counting sort: cursor_ holds the next free slot of each cell
   cursor_.assign(start_.begin(), start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) sorted_[cursor_[cell_index_[i]]++] = i;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t slot = cursor_[cell_index_[i]]++;
+    sorted_[slot] = i;
+    sorted_x_[slot] = points[i];
+  }
 }
 
 }  // namespace sph_ale

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -73,7 +74,8 @@ Solver::Solver(const SimConfig& config)
 
   const double support = kernel_.support();
   const Vec3 pad = Vec3::Constant(support);
-  particle_grid_.configure(config_.dimension, config_.domain_min - pad, config_.domain_max + pad, support);
+  // half-support cells, two on each side: a third fewer candidate pairs than support cells
+  particle_grid_.configure(config_.dimension, config_.domain_min - pad, config_.domain_max + pad, 0.5 * support, 2);
   element_grid_.configure(config_.dimension, config_.domain_min - pad, config_.domain_max + pad, support);
 }
 
@@ -105,8 +107,7 @@ void Solver::update_derived() {
 #pragma omp parallel for schedule(static) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     P.rho[i] = P.m[i] / P.w[i];
-    P.p[i] = eos_.pressure(P.rho[i]);
-    P.c[i] = eos_.sound_speed(P.rho[i]);
+    eos_.pressure_and_sound_speed(P.rho[i], P.p[i], P.c[i]);
     P.u[i] = P.mom[i] / P.m[i];
     P.u0[i] = P.u[i];  // Lagrangian transport; the wall gap closure corrects it beside walls
   }
@@ -119,88 +120,115 @@ void Solver::build_neighbours() {
   const double s2 = support * support;
   particle_grid_.build(P.x);
   element_grid_.build(elements_.x);
-  count_.resize(2 * n);
   pair_start_.resize(n + 1);
   wall_start_.resize(n + 1);
-
-#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t np = 0, nw = 0;
-    const Vec3 xi = P.x[i];
-    particle_grid_.for_each_near(xi, [&](std::size_t j) {
-      if (j != i && (P.x[j] - xi).squaredNorm() < s2) ++np;
-    });
-    element_grid_.for_each_near(xi, [&](std::size_t b) {
-      if ((elements_.x[b] - xi).squaredNorm() < s2) ++nw;
-    });
-    count_[i] = np;
-    count_[n + i] = nw;
-  }
-  pair_start_[0] = 0;
-  wall_start_[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    pair_start_[i + 1] = pair_start_[i] + count_[i];
-    wall_start_[i + 1] = wall_start_[i] + count_[n + i];
-  }
-  pair_j_.resize(pair_start_[n]);
-  pair_grad_.resize(pair_start_[n]);
-  pair_dw_.resize(pair_start_[n]);
-  pair_reverse_.resize(pair_start_[n]);
-  pair_flux_m_.resize(pair_start_[n]);
-  pair_flux_mom_.resize(pair_start_[n]);
-  wall_b_.resize(wall_start_[n]);
-  wall_w_.resize(wall_start_[n]);
-  wall_pstar_.resize(wall_start_[n]);
   wall_renorm_.resize(n);
   wall_omega_.resize(n);
 
-#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t k = pair_start_[i];
-    const Vec3 xi = P.x[i];
-    particle_grid_.for_each_near(xi, [&](std::size_t j) {
-      const Vec3 d = P.x[j] - xi;
-      const double r2 = d.squaredNorm();
-      if (j == i || r2 >= s2) return;
-      const double r = std::sqrt(r2);
-      const double dw = -kernel_.derivative(r);
-      pair_j_[k] = j;
-      pair_dw_[k] = dw;
-      pair_grad_[k] = (dw / r) * d;  // |W'| e_ij
-      ++k;
-    });
-    std::size_t kb = wall_start_[i];
-    element_grid_.for_each_near(xi, [&](std::size_t b) {
-      const double r2 = (elements_.x[b] - xi).squaredNorm();
-      if (r2 >= s2) return;
-      wall_b_[kb] = b;
-      wall_w_[kb] = kernel_.value(std::sqrt(r2));
-      ++kb;
-    });
-    // The particle's elements in the canonical order (element index, or the order keys a
-    // caller set): the normal clusters of compute_wall_factors are seeded in this order,
-    // which must not depend on the cell the element lies in, nor on how the elements
-    // happen to be numbered on an MPI rank.
-    const std::vector<std::uint64_t>* keys = element_order_;
-    const auto before = [&](std::size_t ka, std::size_t kc) {
-      return keys ? (*keys)[wall_b_[ka]] < (*keys)[wall_b_[kc]] : wall_b_[ka] < wall_b_[kc];
-    };
-    for (std::size_t k = wall_start_[i] + 1; k < kb; ++k)  // insertion sort: a few elements
-      for (std::size_t m = k; m > wall_start_[i] && before(m, m - 1); --m) {
-        std::swap(wall_b_[m], wall_b_[m - 1]);
-        std::swap(wall_w_[m], wall_w_[m - 1]);
+  // One pass over the cells: each thread lists the pairs of a contiguous block of
+  // particles into its own buffers (capacity kept between stages), then the blocks are
+  // concatenated in particle order, so the lists are the same for any thread count.
+  // The first block is written in place: thread 0's buffers are the lists themselves.
+  const int threads = parallel_ ? omp_get_max_threads() : 1;
+  if (neighbour_buffers_.size() < static_cast<std::size_t>(threads)) neighbour_buffers_.resize(threads);
+  const auto swap_first_block = [this] {
+    NeighbourBuffer& first = neighbour_buffers_[0];
+    first.j.swap(pair_j_);
+    first.dw.swap(pair_dw_);
+    first.grad.swap(pair_grad_);
+    first.b.swap(wall_b_);
+    first.w.swap(wall_w_);
+  };
+  swap_first_block();
+#pragma omp parallel num_threads(threads) if (parallel_)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    NeighbourBuffer& buf = neighbour_buffers_[t];
+    std::size_t np = 0, nw = 0;  // pairs and wall pairs listed so far in this block
+    for (std::size_t i = lo; i < hi; ++i) {
+      const Vec3 xi = P.x[i];
+      const std::size_t np0 = np, nw0 = nw;
+      buf.reserve(np + particle_grid_.count_near(xi), nw + element_grid_.count_near(xi));
+      particle_grid_.for_each_within(xi, s2, [&](std::size_t j, const Vec3& d, double r2) {
+        if (j == i) return;
+        const double r = std::sqrt(r2);
+        const double dw = -kernel_.derivative(r);
+        buf.j[np] = j;
+        buf.dw[np] = dw;
+        buf.grad[np] = (dw / r) * d;  // |W'| e_ij
+        ++np;
+      });
+      element_grid_.for_each_within(xi, s2, [&](std::size_t b, const Vec3&, double r2) {
+        buf.b[nw] = b;
+        buf.w[nw] = kernel_.value(std::sqrt(r2));
+        ++nw;
+      });
+      // The particle's elements in the canonical order (element index, or the order keys
+      // a caller set): the normal clusters of compute_wall_factors are seeded in this
+      // order, which must not depend on the cell the element lies in, nor on how the
+      // elements happen to be numbered on an MPI rank.
+      const std::vector<std::uint64_t>* keys = element_order_;
+      const auto before = [&](std::size_t ka, std::size_t kc) {
+        return keys ? (*keys)[buf.b[ka]] < (*keys)[buf.b[kc]] : buf.b[ka] < buf.b[kc];
+      };
+      for (std::size_t k = nw0 + 1; k < nw; ++k)  // insertion sort: a few elements
+        for (std::size_t m = k; m > nw0 && before(m, m - 1); --m) {
+          std::swap(buf.b[m], buf.b[m - 1]);
+          std::swap(buf.w[m], buf.w[m - 1]);
+        }
+      pair_start_[i + 1] = np - np0;  // counts; offsets after the barrier
+      wall_start_[i + 1] = nw - nw0;
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      pair_start_[0] = 0;
+      wall_start_[0] = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        pair_start_[i + 1] += pair_start_[i];
+        wall_start_[i + 1] += wall_start_[i];
       }
+      const std::size_t np = pair_start_[n], nw = wall_start_[n];
+      swap_first_block();  // the lists hold the first block; the others are copied in below
+      // the arrays only grow (their sizes are capacities; pair_start_ and wall_start_ say
+      // what is valid), so steady stages neither allocate nor clear memory
+      const auto grow = [](auto& v, std::size_t size) { if (v.size() < size) v.resize(size); };
+      grow(pair_j_, np);
+      grow(pair_grad_, np);
+      grow(pair_dw_, np);
+      grow(pair_reverse_, np);
+      grow(pair_flux_m_, np);
+      grow(pair_flux_mom_, np);
+      grow(wall_b_, nw);
+      grow(wall_w_, nw);
+      grow(wall_pstar_, nw);
+    }  // implicit barrier
+    if (t > 0) {
+      std::copy_n(buf.j.begin(), np, pair_j_.begin() + pair_start_[lo]);
+      std::copy_n(buf.dw.begin(), np, pair_dw_.begin() + pair_start_[lo]);
+      std::copy_n(buf.grad.begin(), np, pair_grad_.begin() + pair_start_[lo]);
+      std::copy_n(buf.b.begin(), nw, wall_b_.begin() + wall_start_[lo]);
+      std::copy_n(buf.w.begin(), nw, wall_w_.begin() + wall_start_[lo]);
+    }
   }
-  // reverse index: for j < i, the slot of i in j's list, where the pair flux is stored
-#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
-  for (std::size_t i = 0; i < n; ++i)
+  // Reverse index: for j < i, the position of i in j's list, where the pair flux is
+  // stored. Every list is sorted by grid slot (cell_grid.hpp) and the lists of owned
+  // particles are symmetric, so visiting the particles in slot order and appending each
+  // to its neighbours' lists reproduces those lists entry by entry: a counter per list
+  // gives the position (a CSR transpose, O(pairs), no search).
+  reverse_cursor_.assign(pair_start_.begin(), pair_start_.end() - 1);
+  const std::size_t total = P.size();
+  for (std::size_t s = 0; s < total; ++s) {
+    const std::size_t i = particle_grid_.sorted(s);
+    if (i >= n) continue;  // halo particles have no lists
     for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
       const std::size_t j = pair_j_[k];
-      if (j > i) continue;
-      std::size_t m = pair_start_[j];
-      while (pair_j_[m] != i) ++m;  // symmetric lists: i is in j's list
-      pair_reverse_[k] = m;
+      if (j < n) pair_reverse_[k] = reverse_cursor_[j]++;
+      assert(j >= n || pair_j_[pair_reverse_[k]] == i);
     }
+  }
   compute_wall_factors();
 }
 
@@ -361,26 +389,31 @@ Mat3 Solver::wall_renormalisation_matrix(std::size_t i, const Mat3& t_pairs) con
   return T.inverse();
 }
 
+// In 2D the z components of positions, velocities and gradients are zero: the loops over
+// pairs run on the leading Dim components only (Dim = 2 or 3, same arithmetic otherwise).
+template <int Dim>
 void Solver::compute_gradients() {
+  using VecD = Eigen::Matrix<double, Dim, 1>;
+  using MatD = Eigen::Matrix<double, Dim, Dim>;
   Particles& P = particles_;
   const std::size_t n = owned();
-  p_spread_.resize(P.size());
-  u_spread_.resize(P.size());
-  const int dim = config_.dimension;
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
-    Mat3 M = Mat3::Zero();
-    Vec3 gp = Vec3::Zero();
-    Mat3 gu = Mat3::Zero();
+    MatD M = MatD::Zero();
+    VecD gp = VecD::Zero();
+    MatD gu = MatD::Zero();
     double ps = 0.0, us = 0.0;
+    const VecD xi = P.x[i].template head<Dim>();
+    const VecD ui = P.u[i].template head<Dim>();
+    const double pi = P.p[i];
     for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
       const std::size_t j = pair_j_[k];
-      const Vec3 gw = P.w[j] * pair_grad_[k];
-      const double dp = P.p[j] - P.p[i];
-      const Vec3 du = P.u[j] - P.u[i];
-      M += (P.x[j] - P.x[i]) * gw.transpose();
+      const VecD gw = P.w[j] * pair_grad_[k].template head<Dim>();
+      const double dp = P.p[j] - pi;
+      const VecD du = P.u[j].template head<Dim>() - ui;
+      M.noalias() += (P.x[j].template head<Dim>() - xi) * gw.transpose();
       gp += dp * gw;
-      gu += du * gw.transpose();
+      gu.noalias() += du * gw.transpose();
       ps = std::max(ps, std::abs(dp));
       us = std::max(us, du.norm());
     }
@@ -388,21 +421,27 @@ void Solver::compute_gradients() {
     // correction matrix is well conditioned; first order (zero slope) where it is not
     // (free surface, isolated particles). Beside walls (edges and corners in 3D keep
     // det M ~ 0.05-0.15) the truncation is geometric, not noise, so a lower bound holds.
-    if (dim == 2) M(2, 2) = 1.0;
     const double det = M.determinant();
+    P.grad_p[i].setZero();
+    P.grad_u[i].setZero();
     if (det > (wall_omega_[i] > 0.0 ? 0.01 : 0.1)) {
-      const Mat3 Minv = M.inverse();
-      // grad f = Minv^T-free form: sum w_j df (x)gw = M^T grad f for linear f
-      P.grad_p[i] = Minv.transpose() * gp;
-      P.grad_u[i] = gu * Minv;
-    } else {
-      P.grad_p[i].setZero();
-      P.grad_u[i].setZero();
+      const MatD Minv = M.inverse();
+      // sum w_j df (x) gw = M^T grad f for linear f
+      P.grad_p[i].template head<Dim>() = Minv.transpose() * gp;
+      P.grad_u[i].template topLeftCorner<Dim, Dim>() = gu * Minv;
     }
     p_spread_[i] = ps;
     u_spread_[i] = us;
   }
-  if (decomp_) decomp_->exchange_halo_gradients(P, p_spread_, u_spread_, n);
+}
+
+void Solver::compute_gradients() {
+  const Particles& P = particles_;
+  p_spread_.resize(P.size());
+  u_spread_.resize(P.size());
+  if (config_.dimension == 2) compute_gradients<2>();
+  else compute_gradients<3>();
+  if (decomp_) decomp_->exchange_halo_gradients(particles_, p_spread_, u_spread_, owned());
 }
 
 PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
@@ -421,7 +460,7 @@ PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
 // Pair fluxes, once per unordered pair (i < j, left state i, axis e_ij from i to j). The
 // stored value F_k = 2 w_i w_j |W'| (mass flux, momentum flux) leaves i and enters j, so
 // mass and momentum are conserved exactly whatever the summation order.
-template <bool Muscl, Limiter Lim>
+template <int Dim, bool Muscl, Limiter Lim>
 void Solver::compute_pair_fluxes() {
   const Particles& P = particles_;
   const std::size_t n = owned();
@@ -439,13 +478,15 @@ void Solver::compute_pair_fluxes() {
       const Vec3 e = pair_grad_[k] / dw;
       PrimitiveState L, R;
       if constexpr (Muscl) {
-        const Vec3 rab = P.x[b] - P.x[a];
-        const double pL = P.p[a] + limited_increment(0.5 * P.grad_p[a].dot(rab), 0.5 * (P.p[b] - P.p[a]), Lim);
-        const double pR = P.p[b] + limited_increment(-0.5 * P.grad_p[b].dot(rab), 0.5 * (P.p[a] - P.p[b]), Lim);
-        const Vec3 ga = 0.5 * (P.grad_u[a] * rab), gb = -0.5 * (P.grad_u[b] * rab);
-        const Vec3 half = 0.5 * (P.u[b] - P.u[a]);
-        Vec3 uL, uR;
-        for (int c = 0; c < 3; ++c) {
+        using VecD = Eigen::Matrix<double, Dim, 1>;
+        const VecD rab = P.x[b].template head<Dim>() - P.x[a].template head<Dim>();
+        const double pL = P.p[a] + limited_increment(0.5 * P.grad_p[a].template head<Dim>().dot(rab), 0.5 * (P.p[b] - P.p[a]), Lim);
+        const double pR = P.p[b] + limited_increment(-0.5 * P.grad_p[b].template head<Dim>().dot(rab), 0.5 * (P.p[a] - P.p[b]), Lim);
+        const VecD ga = 0.5 * (P.grad_u[a].template topLeftCorner<Dim, Dim>() * rab);
+        const VecD gb = -0.5 * (P.grad_u[b].template topLeftCorner<Dim, Dim>() * rab);
+        const VecD half = 0.5 * (P.u[b].template head<Dim>() - P.u[a].template head<Dim>());
+        Vec3 uL = Vec3::Zero(), uR = Vec3::Zero();  // z stays 0 in 2D
+        for (int c = 0; c < Dim; ++c) {
           uL[c] = P.u[a][c] + limited_increment(ga[c], half[c], Lim);
           uR[c] = P.u[b][c] + limited_increment(gb[c], -half[c], Lim);
         }
@@ -466,17 +507,23 @@ void Solver::compute_pair_fluxes() {
   }
 }
 
-void Solver::compute_fluxes() {
+template <int Dim>
+void Solver::compute_pair_fluxes() {
   const bool muscl = config_.order >= 2;
   switch (muscl ? config_.limiter : Limiter::None) {
     case Limiter::None:
-      if (muscl) compute_pair_fluxes<true, Limiter::None>();
-      else compute_pair_fluxes<false, Limiter::None>();
+      if (muscl) compute_pair_fluxes<Dim, true, Limiter::None>();
+      else compute_pair_fluxes<Dim, false, Limiter::None>();
       break;
-    case Limiter::Minmod: compute_pair_fluxes<true, Limiter::Minmod>(); break;
-    case Limiter::VanLeer: compute_pair_fluxes<true, Limiter::VanLeer>(); break;
-    case Limiter::VanAlbada: compute_pair_fluxes<true, Limiter::VanAlbada>(); break;
+    case Limiter::Minmod: compute_pair_fluxes<Dim, true, Limiter::Minmod>(); break;
+    case Limiter::VanLeer: compute_pair_fluxes<Dim, true, Limiter::VanLeer>(); break;
+    case Limiter::VanAlbada: compute_pair_fluxes<Dim, true, Limiter::VanAlbada>(); break;
   }
+}
+
+void Solver::compute_fluxes() {
+  if (config_.dimension == 2) compute_pair_fluxes<2>();
+  else compute_pair_fluxes<3>();
 
   Particles& P = particles_;
   const std::size_t n = owned();

@@ -1,7 +1,8 @@
-// Cell-linked list (Hockney & Eastwood 1988): points are binned into cubic cells of side
-// >= the kernel support, sorted by cell with a counting sort; the neighbours of a point lie
-// in the 3^d surrounding cells. Rebuilt every stage in O(N) without allocation once the
-// buffers have grown to size.
+// Cell-linked list (Hockney & Eastwood 1988): points are binned into cubic cells, sorted by
+// cell with a counting sort; the points within reach * cell_size of a point lie in the
+// (2 reach + 1)^d surrounding cells. Cells of half the kernel support with reach 2 visit
+// 6.25 support^2 in 2D (15.6 support^3 in 3D) instead of the 9 (27) of support-sized
+// cells. Rebuilt every stage in O(N) without allocation once the buffers have grown.
 #pragma once
 #include <array>
 #include <cstddef>
@@ -13,35 +14,64 @@ namespace sph_ale {
 
 class CellGrid {
  public:
-  void configure(int dimension, const Vec3& lo, const Vec3& hi, double cell_size);
+  void configure(int dimension, const Vec3& lo, const Vec3& hi, double cell_size, int reach = 1);
   void build(const std::vector<Vec3>& points);
 
   // Calls f(index) for every point in the cells around position pos (superset of the
-  // points within cell_size).
+  // points within reach * cell_size).
   template <class F>
   void for_each_near(const Vec3& pos, F&& f) const {
-    const std::array<int, 3> c = cell_of(pos);
-    const int zr = dimension_ == 3 ? 1 : 0;
-    for (int dz = -zr; dz <= zr; ++dz) {
-      const int cz = c[2] + dz;
-      if (cz < 0 || cz >= dims_[2]) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int cy = c[1] + dy;
-        if (cy < 0 || cy >= dims_[1]) continue;
-        const int row = (cz * dims_[1] + cy) * dims_[0];
-        const int x0 = c[0] > 0 ? c[0] - 1 : 0;
-        const int x1 = c[0] + 1 < dims_[0] ? c[0] + 1 : dims_[0] - 1;
-        // cells of one row are contiguous in the sorted order
-        const std::size_t begin = start_[row + x0];
-        const std::size_t end = start_[row + x1 + 1];
-        for (std::size_t k = begin; k < end; ++k) f(sorted_[k]);
+    for_each_row_near(pos, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) f(sorted_[k]);
+    });
+  }
+  // Calls f(index, d, r2) for every point within sqrt(radius2) of pos (d = point - pos,
+  // r2 = |d|^2 < radius2), with radius2 <= (reach * cell_size)^2; reads the positions
+  // from the grid's cell-sorted copy, so the scan over candidates is contiguous.
+  template <class F>
+  void for_each_within(const Vec3& pos, double radius2, F&& f) const {
+    const double px = pos[0], py = pos[1], pz = pos[2];
+    for_each_row_near(pos, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const double dx = sorted_x_[k][0] - px, dy = sorted_x_[k][1] - py, dz = sorted_x_[k][2] - pz;
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        if (r2 < radius2) f(sorted_[k], Vec3(dx, dy, dz), r2);
       }
-    }
+    });
+  }
+  // How many points for_each_near(pos, ...) visits (an upper bound for the neighbours).
+  std::size_t count_near(const Vec3& pos) const {
+    std::size_t count = 0;
+    for_each_row_near(pos, [&](std::size_t begin, std::size_t end) { count += end - begin; });
+    return count;
   }
 
   double cell_size() const { return cell_size_; }
+  // The point at position slot of the cell-sorted order. for_each_near visits points in
+  // increasing slot order (rows of cells in increasing cell id), so a list filled by it is
+  // sorted by slot.
+  std::size_t sorted(std::size_t slot) const { return sorted_[slot]; }
 
  private:
+  // Calls row(begin, end) for each row of cells around pos: the points sorted_[begin, end)
+  // (cells of one row are contiguous in the sorted order).
+  template <class Row>
+  void for_each_row_near(const Vec3& pos, Row&& row) const {
+    const std::array<int, 3> c = cell_of(pos);
+    const int zr = dimension_ == 3 ? reach_ : 0;
+    const int x0 = c[0] > reach_ ? c[0] - reach_ : 0;
+    const int x1 = c[0] + reach_ < dims_[0] ? c[0] + reach_ : dims_[0] - 1;
+    for (int dz = -zr; dz <= zr; ++dz) {
+      const int cz = c[2] + dz;
+      if (cz < 0 || cz >= dims_[2]) continue;
+      for (int dy = -reach_; dy <= reach_; ++dy) {
+        const int cy = c[1] + dy;
+        if (cy < 0 || cy >= dims_[1]) continue;
+        const int first = (cz * dims_[1] + cy) * dims_[0];
+        row(start_[first + x0], start_[first + x1 + 1]);
+      }
+    }
+  }
   std::array<int, 3> cell_of(const Vec3& pos) const {
     std::array<int, 3> c{0, 0, 0};
     for (int d = 0; d < 3; ++d) {
@@ -54,11 +84,13 @@ class CellGrid {
   }
 
   int dimension_ = 2;
+  int reach_ = 1;
   Vec3 lo_ = Vec3::Zero();
   double cell_size_ = 1.0, inv_cell_ = 1.0;
   std::array<int, 3> dims_{1, 1, 1};
   std::vector<std::size_t> start_;   // size ncells + 1
   std::vector<std::size_t> sorted_;  // point indices sorted by cell
+  std::vector<Vec3> sorted_x_;       // their positions, in the same order
   std::vector<int> cell_index_;      // cell of each point
   std::vector<std::size_t> cursor_;  // counting-sort cursors (capacity reused)
 };

@@ -13,6 +13,17 @@ struct TaitEOS {
   double gamma = 7.0;
 
   double B() const { return rho0 * c0 * c0 / gamma; }
+  // P and c together; gamma = 7 (water, the default) by products instead of pow().
+  void pressure_and_sound_speed(double rho, double& p, double& c) const {
+    if (gamma == 7.0) {
+      const double r = rho / rho0, r2 = r * r, r3 = r2 * r;
+      p = B() * (r3 * r3 * r - 1.0);
+      c = c0 * r3;
+      return;
+    }
+    p = pressure(rho);
+    c = sound_speed(rho);
+  }
   double pressure(double rho) const { return B() * (std::pow(rho / rho0, gamma) - 1.0); }
   double sound_speed(double rho) const {
     return c0 * std::pow(rho / rho0, 0.5 * (gamma - 1.0));

@@ -133,8 +133,12 @@ class Solver {
   void update_derived();
   void build_neighbours();
   void compute_gradients();
+  template <int Dim>
+  void compute_gradients();
   void compute_fluxes();
-  template <bool Muscl, Limiter Lim>
+  template <int Dim>
+  void compute_pair_fluxes();
+  template <int Dim, bool Muscl, Limiter Lim>
   void compute_pair_fluxes();
   void compute_element_loads();
   void rhs(double t, int stage, BoundaryMotion* motion);
@@ -157,11 +161,22 @@ class Solver {
   std::vector<Vec3> pair_grad_;  // grad_i W_ij
   std::vector<double> pair_dw_;  // |W'(r_ij)|
   std::vector<std::size_t> pair_reverse_;  // for j < i: slot of i in j's list
+  std::vector<std::size_t> reverse_cursor_;  // next free slot of each list (reverse index)
   std::vector<double> pair_flux_m_;        // for i < j: 2 w_i w_j |W'| mass flux i -> j
   std::vector<Vec3> pair_flux_mom_;        // same for momentum
   std::vector<std::size_t> wall_start_, wall_b_;
   std::vector<double> wall_w_;   // W_ib times the consistency factor
-  std::vector<std::size_t> count_;
+  struct NeighbourBuffer {  // one thread's block of pair and wall lists
+    std::vector<std::size_t> j, b;
+    std::vector<double> dw, w;
+    std::vector<Vec3> grad;
+    // room for np pairs and nw wall pairs (grows geometrically, capacity kept)
+    void reserve(std::size_t np, std::size_t nw) {
+      if (j.size() < np) { const std::size_t s = 2 * np; j.resize(s); dw.resize(s); grad.resize(s); }
+      if (b.size() < nw) { const std::size_t s = 2 * nw; b.resize(s); w.resize(s); }
+    }
+  };
+  std::vector<NeighbourBuffer> neighbour_buffers_;
   std::vector<double> p_spread_, u_spread_;
   std::vector<double> wall_pstar_;  // P* of each particle-element pair
   std::vector<Mat3> wall_renorm_;   // T_i^-1 near walls, identity elsewhere
