@@ -466,6 +466,16 @@ void Solver::compute_pair_fluxes() {
   const std::size_t n = owned();
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t a = 0; a < n; ++a) {
+    using VecD = Eigen::Matrix<double, Dim, 1>;
+    using MatD = Eigen::Matrix<double, Dim, Dim>;
+    // particle a's values, loaded once for all its pairs
+    const VecD xa = P.x[a].template head<Dim>();
+    const VecD ua = P.u[a].template head<Dim>();
+    const VecD gpa = P.grad_p[a].template head<Dim>();
+    const MatD gua = P.grad_u[a].template topLeftCorner<Dim, Dim>();
+    const double pa = P.p[a], ca = P.c[a], rhoa = P.rho[a], inv_ca2 = 1.0 / (ca * ca);
+    const double wa2 = 2.0 * P.w[a];
+    const Vec3 u0a = P.u0[a];
     for (std::size_t k = pair_start_[a]; k < pair_start_[a + 1]; ++k) {
       const std::size_t b = pair_j_[k];
       if (b < a) continue;
@@ -475,32 +485,33 @@ void Solver::compute_pair_fluxes() {
         pair_flux_mom_[k].setZero();
         continue;
       }
-      const Vec3 e = pair_grad_[k] / dw;
+      const Vec3 e = pair_grad_[k] * (1.0 / dw);
       PrimitiveState L, R;
       if constexpr (Muscl) {
-        using VecD = Eigen::Matrix<double, Dim, 1>;
-        const VecD rab = P.x[b].template head<Dim>() - P.x[a].template head<Dim>();
-        const double pL = P.p[a] + limited_increment(0.5 * P.grad_p[a].template head<Dim>().dot(rab), 0.5 * (P.p[b] - P.p[a]), Lim);
-        const double pR = P.p[b] + limited_increment(-0.5 * P.grad_p[b].template head<Dim>().dot(rab), 0.5 * (P.p[a] - P.p[b]), Lim);
-        const VecD ga = 0.5 * (P.grad_u[a].template topLeftCorner<Dim, Dim>() * rab);
+        const VecD rab = P.x[b].template head<Dim>() - xa;
+        const double pb = P.p[b], cb = P.c[b];
+        const double pL = pa + limited_increment(0.5 * gpa.dot(rab), 0.5 * (pb - pa), Lim);
+        const double pR = pb + limited_increment(-0.5 * P.grad_p[b].template head<Dim>().dot(rab), 0.5 * (pa - pb), Lim);
+        const VecD ga = 0.5 * (gua * rab);
         const VecD gb = -0.5 * (P.grad_u[b].template topLeftCorner<Dim, Dim>() * rab);
-        const VecD half = 0.5 * (P.u[b].template head<Dim>() - P.u[a].template head<Dim>());
+        const VecD ub = P.u[b].template head<Dim>();
+        const VecD half = 0.5 * (ub - ua);
         Vec3 uL = Vec3::Zero(), uR = Vec3::Zero();  // z stays 0 in 2D
         for (int c = 0; c < Dim; ++c) {
-          uL[c] = P.u[a][c] + limited_increment(ga[c], half[c], Lim);
-          uR[c] = P.u[b][c] + limited_increment(gb[c], -half[c], Lim);
+          uL[c] = ua[c] + limited_increment(ga[c], half[c], Lim);
+          uR[c] = ub[c] + limited_increment(gb[c], -half[c], Lim);
         }
         // density and sound speed linearised about each particle (acoustic solver)
-        L = PrimitiveState{P.rho[a] + (pL - P.p[a]) / (P.c[a] * P.c[a]), pL, P.c[a], uL};
-        R = PrimitiveState{P.rho[b] + (pR - P.p[b]) / (P.c[b] * P.c[b]), pR, P.c[b], uR};
+        L = PrimitiveState{rhoa + (pL - pa) * inv_ca2, pL, ca, uL};
+        R = PrimitiveState{P.rho[b] + (pR - pb) / (cb * cb), pR, cb, uR};
       } else {
-        L = PrimitiveState{P.rho[a], P.p[a], P.c[a], P.u[a]};
+        L = PrimitiveState{rhoa, pa, ca, P.u[a]};
         R = PrimitiveState{P.rho[b], P.p[b], P.c[b], P.u[b]};
       }
-      const double s = 0.5 * (P.u0[a] + P.u0[b]).dot(e);
+      const double s = 0.5 * (u0a + P.u0[b]).dot(e);
       const StarState st = solve_pair_riemann(L, R, e, s, eos_);
       const double rel = st.un - s;
-      const double scale = 2.0 * P.w[a] * P.w[b] * dw;
+      const double scale = wa2 * P.w[b] * dw;
       pair_flux_m_[k] = scale * st.rho * rel;
       pair_flux_mom_[k] = scale * (st.rho * rel * st.u + st.p * e);
     }
