@@ -216,8 +216,8 @@ void Solver::build_neighbours() {
   // Reverse index: for j < i, the position of i in j's list, where the pair flux is
   // stored. Every list is sorted by grid slot (cell_grid.hpp) and the lists of owned
   // particles are symmetric, so visiting the particles in slot order and appending each
-  // to its neighbours' lists reproduces those lists entry by entry: a counter per list
-  // gives the position (a CSR transpose, O(pairs), no search).
+  // to its neighbours' lists reproduces those lists entry by entry (halo entries aside):
+  // a counter per list gives the position (a CSR transpose, O(pairs), no search).
   reverse_cursor_.assign(pair_start_.begin(), pair_start_.end() - 1);
   const std::size_t total = P.size();
   for (std::size_t s = 0; s < total; ++s) {
@@ -225,8 +225,13 @@ void Solver::build_neighbours() {
     if (i >= n) continue;  // halo particles have no lists
     for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
       const std::size_t j = pair_j_[k];
-      if (j < n) pair_reverse_[k] = reverse_cursor_[j]++;
-      assert(j >= n || pair_j_[pair_reverse_[k]] == i);
+      if (j >= n) continue;
+      // j's list also holds halo particles, which have no list of their own: step over
+      // those that come before i (sorted lists: they are the ones at the cursor)
+      std::size_t& m = reverse_cursor_[j];
+      while (pair_j_[m] >= n) ++m;
+      pair_reverse_[k] = m++;
+      assert(pair_j_[pair_reverse_[k]] == i);
     }
   }
   compute_wall_factors();
