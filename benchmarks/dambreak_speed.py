@@ -27,6 +27,7 @@ load average before each run and warns when something else was running.
     .venv/bin/python benchmarks/dambreak_speed.py --resolutions 0.04 0.02 0.01   # ~30+ min
     .venv/bin/python benchmarks/dambreak_speed.py --resolutions 0.04 0.02 --skip-liggghts
     .venv/bin/python benchmarks/dambreak_speed.py --reuse             # re-analyse only
+    .venv/bin/python benchmarks/dambreak_speed.py --baseline-exe OLD/bin/sph-ale  # before/after
 """
 from __future__ import annotations
 
@@ -248,17 +249,23 @@ def run_liggghts(dx: float, t_end: float, out: Path, args, extra_vars: dict) -> 
 
 
 # ----------------------------------------------------------------------------- ours run
-def run_ours(dx: float, t_end: float, threads: int, out: Path, args) -> dict:
-    d = out / f"ours_t{threads}_dx{fmt_dx(dx)}"
+def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
+             exe: Path | None = None, code: str = "ours") -> dict:
+    """Our driver at one dx and thread count; exe/code "baseline" run another build of
+    sph-ale (--baseline-exe) on the same settings, for before/after comparisons."""
+    exe = Path(exe or args.exe)
+    prefix = "ours" if code == "ours" else code
+    d = out / f"{prefix}_t{threads}_dx{fmt_dx(dx)}"
     # the same sound speed in both codes (the LIGGGHTS input's c0), so the comparison is
     # of methods, not of weak-compressibility settings; --ours-set can override it
     sets = [f"numerics.dx={dx:g}", f"numerics.t_end={t_end:g}", f"fluid.c0={LIGGGHTS_C0:g}",
             f"output.interval={args.interval:g}", "output.vtk=false", *args.ours_set]
-    cmd = [str(args.exe), "run", str(args.scene), "--out", str(d)]
+    cmd = [str(exe), "run", str(args.scene), "--out", str(d)]
     for s in sets:
         cmd += ["--set", s]
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-    rec = {"code": "ours", "label": f"sph-ale {threads} thread" + ("s" if threads > 1 else ""),
+    name = "sph-ale" if code == "ours" else "baseline"
+    rec = {"code": code, "label": f"{name} {threads} thread" + ("s" if threads > 1 else ""),
            "dx": dx, "threads": threads, "mpi_ranks": 1, "dir": str(d),
            "command": f"OMP_NUM_THREADS={threads} " + " ".join(cmd)}
     summ = d / "summary.json"
@@ -268,8 +275,8 @@ def run_ours(dx: float, t_end: float, threads: int, out: Path, args) -> dict:
         if old.exists():
             rec.update(json.loads(old.read_text()))
     else:
-        if not Path(args.exe).exists():
-            rec["error"] = f"{args.exe} not found (build the project first)"
+        if not exe.exists():
+            rec["error"] = f"{exe} not found (build the project first)"
             return rec
         if d.exists():
             shutil.rmtree(d)
@@ -342,6 +349,19 @@ def analyse(runs: list[dict], t_end: float) -> dict:
         c["shifted_mean_abs_ratio"] = (r["front"]["shifted_mean_abs"]
                                        / l["front"]["shifted_mean_abs"])
         cross.append(c)
+    # the baseline build against ours, same dx and thread count
+    ours = {(r["dx"], r["threads"]): r for r in ok if r["code"] == "ours"}
+    baseline = []
+    for r in ok:
+        o = ours.get((r["dx"], r["threads"])) if r["code"] == "baseline" else None
+        if o is None:
+            continue
+        baseline.append({
+            "dx": r["dx"], "threads": r["threads"], "baseline_wall_s": r["wall_s"],
+            "ours_wall_s": o["wall_s"], "speedup": r["wall_s"] / o["wall_s"],
+            "steps": (r["steps"], o["steps"]),
+            "front_difference": curve_difference(o["t"], o["front_x"], r["t"], r["front_x"],
+                                                 t_end)})
     finest_cross = None
     if lig:
         lf = lig[min(lig)]
@@ -371,7 +391,8 @@ def analyse(runs: list[dict], t_end: float) -> dict:
             "self_convergence_max_rel": time_to_target(
                 [(r["wall_s"], r["vs_finest"]["max_rel"]) for r in conv], TARGET),
         }
-    return {"cross": cross, "finest_cross": finest_cross, "reach": reach}
+    return {"cross": cross, "finest_cross": finest_cross, "reach": reach,
+            "baseline": baseline}
 
 
 # -------------------------------------------------------------------------------- output
@@ -409,6 +430,16 @@ def print_table(runs: list[dict], res: dict) -> None:
                 f"{c['wall_per_sim_s_ratio']:>10.3f} {c['particle_steps_per_s_ratio']:>10.3f} "
                 f"{c['shifted_mean_abs_ratio']:>8.3f} {fd['max_rel']:>19.4f} "
                 f"{fd['mean_abs']:>9.4f}")
+    if res["baseline"]:
+        log("\nbaseline build / this build at the same dx and threads (speed-up > 1: this "
+            "build is faster):")
+        log(f"{'dx':>6} {'threads':>7} {'baseline_s':>10} {'ours_s':>8} {'speed-up':>8} "
+            f"{'steps':>11} {'front diff max_rel':>19}")
+        for c in res["baseline"]:
+            log(f"{c['dx']:>6g} {c['threads']:>7} {c['baseline_wall_s']:>10.2f} "
+                f"{c['ours_wall_s']:>8.2f} {c['speedup']:>8.2f} "
+                f"{c['steps'][0]:>5}/{c['steps'][1]:<5} "
+                f"{c['front_difference']['max_rel']:>19.2e}")
     if res["finest_cross"]:
         for label, c in res["finest_cross"].items():
             log(f"finest {label} (dx {c['ours_dx']:g}) vs finest LIGGGHTS (dx "
@@ -514,6 +545,10 @@ def main(argv=None) -> int:
     p.add_argument("--ours-set", action="append", default=[], metavar="KEY=VALUE",
                    help="extra --set for our driver (repeatable)")
     p.add_argument("--exe", type=Path, default=EXE)
+    p.add_argument("--baseline-exe", type=Path, default=None,
+                   help="another sph-ale build (e.g. of an earlier commit) run on the same "
+                        "settings right after ours at every dx and thread count; prints "
+                        "its speed-up table")
     p.add_argument("--scene", type=Path, default=SCENE)
     p.add_argument("--liggghts", default=shutil.which("liggghts") or "/usr/bin/liggghts")
     p.add_argument("--liggghts-np", type=int, default=1,
@@ -546,6 +581,9 @@ def main(argv=None) -> int:
         if not args.skip_ours:
             for th in args.ours_threads:
                 runs.append(run_ours(dx, args.t_end, th, out, args))
+                if args.baseline_exe:
+                    runs.append(run_ours(dx, args.t_end, th, out, args,
+                                         exe=args.baseline_exe, code="baseline"))
     total = time.perf_counter() - t_start
 
     res = analyse(runs, args.t_end)
