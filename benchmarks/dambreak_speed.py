@@ -282,7 +282,7 @@ def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
             shutil.rmtree(d)
         rec["load_before"] = loadavg()
         rec["others_running_before"] = others_running()
-        log(f"  ours dx={fmt_dx(dx)} threads={threads}: {rec['command']}")
+        log(f"  {prefix} dx={fmt_dx(dx)} threads={threads}: {rec['command']}")
         t0 = time.perf_counter()
         cp = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=REPO)
         rec["process_wall_s"] = time.perf_counter() - t0
@@ -293,7 +293,7 @@ def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
         if cp.returncode != 0 or not summ.exists():
             tail = (cp.stdout + cp.stderr).strip().splitlines()[-6:]
             rec["error"] = "exit %d: %s" % (cp.returncode, " | ".join(tail))
-            log(f"  ours dx={fmt_dx(dx)} FAILED: {rec['error']}")
+            log(f"  {prefix} dx={fmt_dx(dx)} FAILED: {rec['error']}")
             return rec
     s = json.loads(summ.read_text())
     from sph_post.outputs import read_fluid_csv
