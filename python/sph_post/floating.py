@@ -158,6 +158,35 @@ def body_elements(owner, points, centre, r: float, dx: float) -> np.ndarray:
     return mask
 
 
+def pressure_bands(points, force, area, centre, level: float, rho_w: float = 1000.0,
+                   g: float = 9.81, bands: int = 10) -> list[dict]:
+    """Load pressure on a sphere's surface elements against hydrostatic, by polar band.
+
+    points, force, area: the sphere's elements (walls_*.vtp: points, force, area); the
+    load pressure of an element is p = -force . n / area (n the outward normal, from the
+    centre), the hydrostatic one p_h = rho_w g (level - z). Bands are equal intervals of
+    n_z in [-1, 1] (bottom first). Each band: elements, mean p / p_h, its vertical force
+    fz = sum force_z and the hydrostatic fz_h = -sum area p_h n_z, and excess = fz - fz_h:
+    which part of the sphere carries a buoyancy error."""
+    x = np.asarray(points, float)
+    F = np.asarray(force, float)
+    a = np.asarray(area, float)
+    n = x - np.asarray(centre, float)
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    p = -(F * n).sum(axis=1) / a
+    ph = rho_w * g * (level - x[:, 2])
+    edges = np.linspace(-1.0, 1.0, bands + 1)
+    k = np.clip(np.digitize(n[:, 2], edges) - 1, 0, bands - 1)
+    out = []
+    for b in range(bands):
+        m = k == b
+        fz, fz_h = float(F[m, 2].sum()), float(-(a[m] * ph[m] * n[m, 2]).sum())
+        out.append({"nz_from": float(edges[b]), "nz_to": float(edges[b + 1]), "elements": int(m.sum()),
+                    "p_over_hydrostatic": float(p[m].sum() / ph[m].sum()) if m.any() else float("nan"),
+                    "fz": fz, "fz_hydrostatic": fz_h, "excess": fz - fz_h})
+    return out
+
+
 def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float, dx: float,
                 t_from: float, rho_w: float = 1000.0, g: float = 9.81,
                 exclude_radius: float | None = None) -> dict:
@@ -173,6 +202,7 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
     draft       draft_error() against the measured level, and draft_vs_expected_level
     fluid_fz    vertical fluid force on the sphere: mean (and std) over the window's frames
                 of the sum of its surface-element forces (walls_*.vtp)
+    pressure_bands  pressure_bands() against the measured level, mean over those frames
     contact_fz  vertical contact force of the bottom on the sphere (LIGGGHTS store_force):
                 mean, std over the window's rows of sphere.csv
     weight      m g; submerged_weight (rho_s - rho_w) g V
@@ -190,7 +220,7 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
     t = sph["t"]
     m = window(t, t_from)
     R = exclude_radius if exclude_radius is not None else r + 1.5 * dx
-    levels, forces = [], []
+    levels, forces, frames_w = [], [], []
     for tf, f in read_pvd(str(out_dir) + "/fluid.pvd"):
         if tf < t_from - 1e-9:
             continue
@@ -205,10 +235,21 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
         w = read_vtk(f)
         mask = body_elements(w["point_data"]["owner"], w["points"], c, r, dx)
         forces.append(float(w["point_data"]["force"][mask, 2].sum()))
+        frames_w.append((w, mask, c, tf))
     if not levels or not forces:
         raise ValueError(f"{out_dir}: no fluid frame after t = {t_from}")
     level = float(np.mean(levels))
     zs = settling(t, sph["z"], t_from)
+    # load pressure by polar band against hydrostatic below the measured level, averaged
+    # over the window's frames (where on the sphere a buoyancy error sits)
+    per_frame = [pressure_bands(w["points"][m], w["point_data"]["force"][m], w["point_data"]["area"][m], c, level)
+                 for w, m, c, _ in frames_w if "area" in w["point_data"]]
+    bands = []
+    if per_frame:
+        for b in range(len(per_frame[0])):
+            rows = [f[b] for f in per_frame]
+            bands.append({k: (rows[0][k] if k in ("nz_from", "nz_to") else float(np.mean([q[k] for q in rows])))
+                          for k in rows[0]})
     out = {
         "rho_s": rho_s, "density_ratio": s, "dx": dx, "t_from": t_from, "t_end": float(t[-1]),
         "z": zs,
@@ -216,6 +257,7 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
         "level_expected": expected_level(still_depth, tank * tank, r, s, removed_volume=removed * dx ** 3),
         "particles_removed": removed,
         "fluid_fz": float(np.mean(forces)), "fluid_fz_std": float(np.std(forces)),
+        "pressure_bands": bands,
         "contact_fz": float(sph["contact_fz"][m].mean()), "contact_fz_std": float(sph["contact_fz"][m].std()),
         "contact_fz_min": float(sph["contact_fz"][m].min()),
         "weight": rho_s * g * sphere_volume(r), "buoyancy_full": rho_w * g * sphere_volume(r),

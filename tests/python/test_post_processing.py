@@ -224,3 +224,30 @@ def test_meshio_available():
     import meshio  # the VTK XML reader named in requirements.txt
 
     assert hasattr(meshio, "read")
+
+
+def test_pressure_bands_hydrostatic_sphere():
+    """Elements of a sphere loaded by exactly hydrostatic pressure: no band has an excess,
+    every ratio is 1, and the bands' forces add up to the buoyancy rho g V (to the
+    discretisation of the sphere); a pressure 10 % high in the lower half shows up there."""
+    from sph_post import floating
+    r, c, level = 0.1, np.array([0.25, 0.25, 0.15]), 0.4
+    k = np.arange(4000) + 0.5  # Fibonacci sphere, equal areas
+    nz = 1.0 - 2.0 * k / 4000.0
+    phi = np.pi * (1.0 + 5.0 ** 0.5) * k
+    n = np.c_[np.sqrt(1.0 - nz ** 2) * np.cos(phi), np.sqrt(1.0 - nz ** 2) * np.sin(phi), nz]
+    x = c + r * n
+    area = np.full(len(x), 4.0 * np.pi * r * r / len(x))
+    p = 1000.0 * 9.81 * (level - x[:, 2])
+    force = -(area * p)[:, None] * n
+    bands = floating.pressure_bands(x, force, area, c, level)
+    assert len(bands) == 10
+    for b in bands:
+        assert b["p_over_hydrostatic"] == pytest.approx(1.0, rel=1e-12)
+        assert abs(b["excess"]) < 1e-9
+    buoyancy = 1000.0 * 9.81 * 4.0 / 3.0 * np.pi * r ** 3
+    assert sum(b["fz"] for b in bands) == pytest.approx(buoyancy, rel=1e-3)
+    high = np.where(n[:, 2] < 0, 1.1, 1.0)
+    bands = floating.pressure_bands(x, force * high[:, None], area, c, level)
+    assert all(b["excess"] > 0 for b in bands[:5]) and all(abs(b["excess"]) < 1e-9 for b in bands[5:])
+    assert bands[0]["p_over_hydrostatic"] == pytest.approx(1.1, rel=1e-12)
