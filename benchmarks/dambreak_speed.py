@@ -254,8 +254,7 @@ def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
     """Our driver at one dx and thread count; exe/code "baseline" run another build of
     sph-ale (--baseline-exe) on the same settings, for before/after comparisons."""
     exe = Path(exe or args.exe)
-    prefix = "ours" if code == "ours" else code
-    d = out / f"{prefix}_t{threads}_dx{fmt_dx(dx)}"
+    d = out / f"{code}_t{threads}_dx{fmt_dx(dx)}"
     # the same sound speed in both codes (the LIGGGHTS input's c0), so the comparison is
     # of methods, not of weak-compressibility settings; --ours-set can override it
     sets = [f"numerics.dx={dx:g}", f"numerics.t_end={t_end:g}", f"fluid.c0={LIGGGHTS_C0:g}",
@@ -282,7 +281,7 @@ def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
             shutil.rmtree(d)
         rec["load_before"] = loadavg()
         rec["others_running_before"] = others_running()
-        log(f"  {prefix} dx={fmt_dx(dx)} threads={threads}: {rec['command']}")
+        log(f"  {code} dx={fmt_dx(dx)} threads={threads}: {rec['command']}")
         t0 = time.perf_counter()
         cp = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=REPO)
         rec["process_wall_s"] = time.perf_counter() - t0
@@ -293,7 +292,7 @@ def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
         if cp.returncode != 0 or not summ.exists():
             tail = (cp.stdout + cp.stderr).strip().splitlines()[-6:]
             rec["error"] = "exit %d: %s" % (cp.returncode, " | ".join(tail))
-            log(f"  {prefix} dx={fmt_dx(dx)} FAILED: {rec['error']}")
+            log(f"  {code} dx={fmt_dx(dx)} FAILED: {rec['error']}")
             return rec
     s = json.loads(summ.read_text())
     from sph_post.outputs import read_fluid_csv

@@ -220,7 +220,7 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
     t = sph["t"]
     m = window(t, t_from)
     R = exclude_radius if exclude_radius is not None else r + 1.5 * dx
-    levels, forces, frames_w = [], [], []
+    levels, forces, bands_per_frame = [], [], []
     for tf, f in read_pvd(str(out_dir) + "/fluid.pvd"):
         if tf < t_from - 1e-9:
             continue
@@ -228,28 +228,26 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
         v = read_vtk(f)
         levels.append(surface_level(v["points"], (cx, cy), R, dx, volumes=v["point_data"]["volume"],
                                     bounds=(0.0, tank, 0.0, tank))["level"])
+    if not levels:
+        raise ValueError(f"{out_dir}: no fluid frame after t = {t_from}")
+    level = float(np.mean(levels))
     for tf, f in read_pvd(str(out_dir) + "/walls.pvd"):
         if tf < t_from - 1e-9:
             continue
         c = [np.interp(tf, t, sph[k]) for k in ("x", "y", "z")]
         w = read_vtk(f)
-        mask = body_elements(w["point_data"]["owner"], w["points"], c, r, dx)
-        forces.append(float(w["point_data"]["force"][mask, 2].sum()))
-        frames_w.append((w, mask, c, tf))
-    if not levels or not forces:
-        raise ValueError(f"{out_dir}: no fluid frame after t = {t_from}")
-    level = float(np.mean(levels))
+        pd = w["point_data"]
+        mask = body_elements(pd["owner"], w["points"], c, r, dx)
+        forces.append(float(pd["force"][mask, 2].sum()))
+        if "area" in pd:  # load pressure by polar band against hydrostatic below the level
+            bands_per_frame.append(pressure_bands(w["points"][mask], pd["force"][mask], pd["area"][mask], c, level))
+    if not forces:
+        raise ValueError(f"{out_dir}: no walls frame after t = {t_from}")
     zs = settling(t, sph["z"], t_from)
-    # load pressure by polar band against hydrostatic below the measured level, averaged
-    # over the window's frames (where on the sphere a buoyancy error sits)
-    per_frame = [pressure_bands(w["points"][m], w["point_data"]["force"][m], w["point_data"]["area"][m], c, level)
-                 for w, m, c, _ in frames_w if "area" in w["point_data"]]
-    bands = []
-    if per_frame:
-        for b in range(len(per_frame[0])):
-            rows = [f[b] for f in per_frame]
-            bands.append({k: (rows[0][k] if k in ("nz_from", "nz_to") else float(np.mean([q[k] for q in rows])))
-                          for k in rows[0]})
+    # mean over the window's frames of each band (where on the sphere a buoyancy error sits)
+    bands = [{key: (rows[0][key] if key in ("nz_from", "nz_to") else float(np.mean([q[key] for q in rows])))
+              for key in rows[0]}
+             for rows in zip(*bands_per_frame)]
     out = {
         "rho_s": rho_s, "density_ratio": s, "dx": dx, "t_from": t_from, "t_end": float(t[-1]),
         "z": zs,

@@ -441,12 +441,12 @@ void Solver::compute_gradients() {
 }
 
 void Solver::compute_gradients() {
-  const Particles& P = particles_;
+  Particles& P = particles_;
   p_spread_.resize(P.size());
   u_spread_.resize(P.size());
   if (config_.dimension == 2) compute_gradients<2>();
   else compute_gradients<3>();
-  if (decomp_) decomp_->exchange_halo_gradients(particles_, p_spread_, u_spread_, owned());
+  if (decomp_) decomp_->exchange_halo_gradients(P, p_spread_, u_spread_, owned());
 }
 
 PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
