@@ -18,7 +18,12 @@
 namespace sph_ale {
 
 namespace {
-constexpr double kMinSingular = 0.5, kMaxSingular = 2.0;  // accepted range of T's singular values
+// Accepted corrections: T's singular values within [1 / gain, kMaxSingular], with the
+// gain 2 in general and 4 where the walls around a particle form a flat or concave
+// arrangement (a tank's edges and corners: in the first corner cell of a 3D tank T's
+// smallest singular value is 0.35)
+constexpr double kMaxSingular = 2.0, kMaxGain = 2.0, kMaxConcaveGain = 4.0;
+constexpr int kMaxClusters = 4;  // wall-normal clusters of one particle's elements
 
 double automatic_c0(const SimConfig& cfg) {
   const double g = cfg.gravity.norm();
@@ -124,6 +129,7 @@ void Solver::build_neighbours() {
   wall_start_.resize(n + 1);
   wall_renorm_.resize(n);
   wall_omega_.resize(n);
+  wall_surface_force_.resize(n);
 
   // One pass over the cells: each thread lists the pairs of a contiguous block of
   // particles into its own buffers (capacity kept between stages), then the blocks are
@@ -251,11 +257,11 @@ void Solver::build_neighbours() {
 void Solver::compute_wall_factors() {
   Particles& P = particles_;
   const std::size_t n = owned();
-  constexpr int kMaxClusters = 4;
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k0 = wall_start_[i], k1 = wall_start_[i + 1];
     wall_renorm_[i].setIdentity();
+    wall_surface_force_[i].setZero();
     wall_omega_[i] = 0.0;
     if (k0 == k1) continue;
     // one pass over the pairs: gamma_i and the pair part of T_i (wall renormalisation)
@@ -290,10 +296,16 @@ void Solver::compute_wall_factors() {
       return best;
     };
     // first pass: cluster ids are recomputed identically in the second pass
+    Vec3 centre[kMaxClusters];
+    double weight[kMaxClusters] = {};
     for (std::size_t k = k0; k < k1; ++k) {
       const std::size_t b = wall_b_[k];
       const int c = cluster_of(elements_.n[b]);
-      beta[c] += elements_.area[b] * wall_w_[k] * elements_.n[b];
+      if (weight[c] == 0.0) centre[c].setZero();
+      const double sw = elements_.area[b] * wall_w_[k];
+      beta[c] += sw * elements_.n[b];
+      centre[c] += sw * elements_.x[b];
+      weight[c] += sw;
     }
     Eigen::Matrix4d G = Eigen::Matrix4d::Identity();
     Eigen::Vector4d r = Eigen::Vector4d::Ones();
@@ -321,10 +333,120 @@ void Solver::compute_wall_factors() {
     const double residual = (gamma - beta_fit).norm() * kernel_.h();
     const double omega = std::clamp((0.1 - residual) / 0.05, 0.0, 1.0);
     wall_omega_[i] = omega;
-    if (config_.wall_renormalisation) {
-      if (omega > 0.0)
-        wall_renorm_[i] = omega * wall_renormalisation_matrix(i, t_pairs) + (1.0 - omega) * Mat3::Identity();
+    Mat3 T;
+    if (!config_.wall_renormalisation || !wall_response(i, t_pairs, T)) continue;
+    const Mat3 T_inv = T.inverse();
+    // The walls as planes, one per cluster. Mirror images stand in for the fluid behind
+    // them where the walls are flat (every element within 0.05 dx of its cluster's plane),
+    // meet at right angles or face each other, and form a concave arrangement (every
+    // cluster on or in front of the others' planes): a tank's walls, edges and corners,
+    // flat faces of bodies; not curved bodies or convex body corners.
+    WallPlane planes[kMaxClusters];
+    for (int c = 0; c < nc; ++c) planes[c] = {centre[c] / weight[c], beta[c].normalized()};
+    bool concave = true, mirror = true;
+    for (int a = 0; a < nc; ++a)
+      for (int b = 0; b < nc; ++b) {
+        if (a == b) continue;
+        if ((planes[a].point - planes[b].point).dot(planes[b].normal) < -0.1 * config_.dx) concave = false;
+        const double cosine = planes[a].normal.dot(planes[b].normal);
+        if (std::abs(cosine) > 0.2 && cosine > -0.95) mirror = false;
+      }
+    mirror = mirror && concave;
+    for (std::size_t k = k0; k < k1 && mirror; ++k) {
+      double best_dot;
+      const WallPlane& plane = planes[nearest_cluster(elements_.n[wall_b_[k]], best_dot)];
+      mirror = std::abs((elements_.x[wall_b_[k]] - plane.point).dot(plane.normal)) <= 0.05 * config_.dx;
     }
+    const double gain = nc >= 2 && concave ? kMaxConcaveGain : kMaxGain;
+    const Mat3 wall_only = singular_values_within(T, 1.0 / gain, kMaxSingular) ? T_inv : Mat3::Identity();
+    // The force is renormalised so that it is the one the particle would feel if the walls
+    // were fluid, the mirror images of its neighbours (moment T_m, kernel-gradient sum
+    // gamma_m). For p = p_i + G.(x - x_i), with r = gamma - sum_k f_k beta_k (non-zero
+    // where a free surface truncates the support too),
+    //   F_raw = -w_i (2 p_i r + T G),   F_m = -w_i (2 p_i gamma_m + T_m G),
+    // so F = C F_raw + 2 w_i p_i (C r - gamma_m) with C = T_m T^-1. Beside walls alone
+    // T_m is the lattice's own moment (~I) and C ~ T^-1: linear pressure fields balance
+    // as in the interior. Where a free surface also truncates the support (contact lines,
+    // the top of a tank's edges) T^-1 alone would amplify the free-surface force: without
+    // the mirror the fluid at the top of a 3D tank's vertical edges lacked ~40 % of its
+    // vertical support, the edge columns sank and the bottom read +3 %.
+    if (mirror && omega < 1.0) {
+      Mat3 t_mirror = t_pairs;
+      Vec3 gamma_mirror = gamma;
+      mirrored_support(i, planes, nc, t_mirror, gamma_mirror);
+      // P_n projects on the wall normals, P_t along the walls
+      Mat3 P_n = Mat3::Zero();
+      for (int a = 0; a < nc; ++a) {
+        bool repeated = false;  // a wall facing an earlier one: the same direction
+        for (int b = 0; b < a; ++b) repeated = repeated || planes[a].normal.dot(planes[b].normal) < -0.95;
+        if (!repeated) P_n += planes[a].normal * planes[a].normal.transpose();
+      }
+      const Mat3 P_t = Mat3::Identity() - P_n;
+      const Mat3 C = (P_t * t_mirror + P_n) * T_inv;
+      if (singular_values_within(C, 1.0 / gain, gain)) {
+        wall_renorm_[i] = omega * wall_only + (1.0 - omega) * C;
+        wall_surface_force_[i] = (1.0 - omega) * 2.0 * P.w[i] * P.p[i] * P_t * (t_mirror * T_inv * (gamma - beta_fit) - gamma_mirror);
+        continue;
+      }
+    }
+    // Elsewhere (curved or convex walls): T^-1 where the walls explain the truncation,
+    // blended to no correction towards a free surface.
+    wall_renorm_[i] = omega * wall_only + (1.0 - omega) * Mat3::Identity();
+  }
+}
+
+// The support of particle i with the walls replaced by fluid: the mirror images j' of i
+// and its neighbours across the wall planes add w_j grad_i W(x_i - x_j') to gamma and
+// w_j grad_i W(x_i - x_j') (x_j' - x_i)^T to the moment. Single reflections, and double
+// and triple ones across near-perpendicular planes (a tank's edges and corners: there the
+// images tile the space around the particle).
+void Solver::mirrored_support(std::size_t i, const WallPlane* planes, int count, Mat3& moment, Vec3& gamma) const {
+  const Particles& P = particles_;
+  const double support = kernel_.support();
+  const double s2 = support * support;
+  // the sets of planes to reflect across: single planes, and sets of mutually
+  // perpendicular ones (reflections across those commute: y = x - 2 sum_a d_a n_a)
+  unsigned sets[1u << kMaxClusters];
+  int n_sets = 0;
+  for (unsigned set = 1; set < (1u << count); ++set) {
+    bool perpendicular = true;
+    for (int a = 0; a < count; ++a)
+      for (int b = a + 1; b < count; ++b)
+        if ((set >> a & 1u) && (set >> b & 1u) && std::abs(planes[a].normal.dot(planes[b].normal)) > 0.2) perpendicular = false;
+    if (perpendicular) sets[n_sets++] = set;
+  }
+  const Vec3 xi = P.x[i];
+  double di[kMaxClusters];
+  for (int a = 0; a < count; ++a) di[a] = (xi - planes[a].point).dot(planes[a].normal);
+  auto add_images = [&](const Vec3& x, double w) {
+    double d[kMaxClusters];
+    for (int a = 0; a < count; ++a) d[a] = (x - planes[a].point).dot(planes[a].normal);
+    for (int s = 0; s < n_sets; ++s) {
+      Vec3 y = x;
+      bool image = true;
+      for (int a = 0; a < count && image; ++a) {
+        if (!(sets[s] >> a & 1u)) continue;
+        // no image of a point behind the plane, none beyond the support across it
+        image = d[a] >= 0.0 && d[a] + di[a] < support;
+        y -= 2.0 * d[a] * planes[a].normal;
+      }
+      if (!image) continue;
+      const Vec3 r = y - xi;
+      const double dist2 = r.squaredNorm();
+      if (dist2 >= s2 || dist2 <= 0.0) continue;
+      const double dist = std::sqrt(dist2);
+      const Vec3 grad = (-kernel_.derivative(dist) / dist) * r;  // grad_i W = W'(r) (x_i - y) / r
+      gamma += w * grad;
+      moment += (w * grad) * r.transpose();
+    }
+  };
+  add_images(xi, P.w[i]);
+  for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) add_images(P.x[pair_j_[k]], P.w[pair_j_[k]]);
+  if (config_.dimension == 2) {
+    moment.row(2).setZero();
+    moment.col(2).setZero();
+    moment(2, 2) = 1.0;
+    gamma.z() = 0.0;
   }
 }
 
@@ -370,9 +492,9 @@ void Solver::apply_wall_gap_closure() {
 // (renormalisation in the spirit of Randles & Libersky 1996 and of the kernel-fraction
 // normalisation of Ferrand et al. 2013), so that hydrostatic states balance exactly.
 // Where T_i is ill-conditioned (isolated or splashing particles) no correction is made.
-Mat3 Solver::wall_renormalisation_matrix(std::size_t i, const Mat3& t_pairs) const {
+bool Solver::wall_response(std::size_t i, const Mat3& t_pairs, Mat3& T) const {
   const Particles& P = particles_;
-  Mat3 T = t_pairs;  // sum_j w_j grad_i W_ij r_ij^T, summed with gamma_i
+  T = t_pairs;  // sum_j w_j grad_i W_ij r_ij^T, summed with gamma_i
   for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
     const std::size_t b = wall_b_[k];
     T -= 2.0 * elements_.area[b] * wall_w_[k] * elements_.n[b] * (elements_.x[b] - P.x[i]).transpose();
@@ -383,15 +505,17 @@ Mat3 Solver::wall_renormalisation_matrix(std::size_t i, const Mat3& t_pairs) con
     T(2, 2) = 1.0;
   }
   const double det = T.determinant();
-  if (!(det > 0.05) || !(det < 20.0)) return Mat3::Identity();
-  // Only moderate corrections: at a flat wall or a tank corner the singular values of T
-  // lie in [0.7, 1.1]; far outside (convex corners of moving bodies, splashes) the
-  // truncation is not the one the correction models, and amplifying the flux there made a
-  // sinking square blow up.
-  const Eigen::JacobiSVD<Mat3> svd(T);
+  return det > 0.05 && det < 20.0;
+}
+
+// Only moderate corrections: at a flat wall the singular values of T lie in [0.7, 1.1],
+// at a 3D tank's edge down to 0.47 and in its corner to 0.35; far outside, or at convex
+// corners of moving bodies and in splashes, the truncation is not the one the correction
+// models, and amplifying the flux there made a sinking square blow up.
+bool Solver::singular_values_within(const Mat3& A, double lo, double hi) {
+  const Eigen::JacobiSVD<Mat3> svd(A);
   const Vec3 sv = svd.singularValues();
-  if (sv.maxCoeff() > kMaxSingular || sv.minCoeff() < kMinSingular) return Mat3::Identity();
-  return T.inverse();
+  return sv.maxCoeff() <= hi && sv.minCoeff() >= lo;
 }
 
 // In 2D the z components of positions, velocities and gradients are zero: the loops over
@@ -577,7 +701,7 @@ void Solver::compute_fluxes() {
       dw -= E.area[bidx] * (E.u[bidx] - P.u0[i]).dot(E.n[bidx]) * W;
     }
     P.dm_dt[i] = dm;
-    P.dmom_dt[i] = wall_renorm_[i] * (dmom + wi * dmom_wall) + P.m[i] * g;
+    P.dmom_dt[i] = wall_renorm_[i] * (dmom + wi * dmom_wall) + wall_surface_force_[i] + P.m[i] * g;
     P.dw_dt[i] = wi * dw;
     P.dx_dt[i] = P.u0[i];
   }
@@ -843,8 +967,11 @@ FluidTotals Solver::totals() const {
 }
 
 double Solver::probe_pressure(const Vec3& position) const {
-  // A probe on a wall reads the (Shepard-normalised) pressure of the nearest element, as a
-  // pressure sensor does; elsewhere the Shepard-normalised kernel sum of the fluid.
+  // A probe on a wall (within 0.1 dx of the plane of its nearest element) reads the
+  // (Shepard-normalised) pressure of the elements around it, as a pressure sensor does:
+  // the mean over the coplanar elements as near as the nearest (to 1e-3 dx), so a probe
+  // on the junction of four elements of a 3D wall reads their mean. Elsewhere the
+  // Shepard-normalised kernel sum of the fluid.
   const SurfaceElements& E = elements_;
   double best = 1e300;
   std::size_t nearest = 0;
@@ -852,7 +979,17 @@ double Solver::probe_pressure(const Vec3& position) const {
     const double d = (E.x[b] - position).norm();
     if (d < best) { best = d; nearest = b; }
   }
-  if (best <= 0.6 * config_.dx) return E.pressure_shepard[nearest];
+  const double dx = config_.dx;
+  if (E.size() > 0 && best <= 0.75 * dx && std::abs((position - E.x[nearest]).dot(E.n[nearest])) < 0.1 * dx) {
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t b = 0; b < E.size(); ++b)
+      if ((E.x[b] - position).norm() <= best + 1e-3 * dx && E.n[b].dot(E.n[nearest]) > 0.99) {
+        sum += E.pressure_shepard[b];
+        ++count;
+      }
+    return sum / count;
+  }
   const Particles& P = particles_;
   const double s2 = kernel_.support() * kernel_.support();
   double num = 0.0, den = 0.0;

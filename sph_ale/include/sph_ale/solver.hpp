@@ -146,7 +146,16 @@ class Solver {
   void compute_wall_factors();
   void apply_wall_gap_closure();
   std::size_t enforce_impermeability();
-  Mat3 wall_renormalisation_matrix(std::size_t i, const Mat3& t_pairs) const;
+  // T_i, the response of i's pressure force to a linear pressure; false where det T_i is
+  // too far from 1 to invert
+  bool wall_response(std::size_t i, const Mat3& t_pairs, Mat3& T) const;
+  static bool singular_values_within(const Mat3& A, double lo, double hi);
+  struct WallPlane {  // a cluster of a particle's wall elements as a plane
+    Vec3 point, normal;
+  };
+  // moment and kernel-gradient sum of i's support with the walls replaced by the mirror
+  // images of the fluid (the starting values t_pairs, gamma are i's pair sums)
+  void mirrored_support(std::size_t i, const WallPlane* planes, int count, Mat3& moment, Vec3& gamma) const;
 
   SimConfig config_;
   TaitEOS eos_;
@@ -180,6 +189,7 @@ class Solver {
   std::vector<double> p_spread_, u_spread_;
   std::vector<double> wall_pstar_;  // P* of each particle-element pair
   std::vector<Mat3> wall_renorm_;   // T_i^-1 near walls, identity elsewhere
+  std::vector<Vec3> wall_surface_force_;  // free-surface force correction beside walls (zero elsewhere)
   std::vector<double> wall_omega_;  // 1: truncation explained by walls, 0: free surface
   std::vector<double> element_weight_;  // N_b = sum_j 2 w_j W~_bj of the last stage
   std::vector<double> element_load_pressure_;  // pressure of each element's fluid load
