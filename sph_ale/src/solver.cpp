@@ -336,41 +336,48 @@ void Solver::compute_wall_factors() {
     Mat3 T;
     if (!config_.wall_renormalisation || !wall_response(i, t_pairs, T)) continue;
     const Mat3 T_inv = T.inverse();
-    // The walls as planes, one per cluster. Mirror images stand in for the fluid behind
-    // them where the walls are flat (every element within 0.05 dx of its cluster's plane),
-    // meet at right angles or face each other, and form a concave arrangement (every
-    // cluster on or in front of the others' planes): a tank's walls, edges and corners,
-    // flat faces of bodies; not curved bodies or convex body corners.
+    // The walls as planes, one per cluster; concave: two or more clusters, each at least
+    // dx/4 in front of the others' planes (a tank's edges and corners; a convex body
+    // corner has them behind)
     WallPlane planes[kMaxClusters];
     for (int c = 0; c < nc; ++c) planes[c] = {centre[c] / weight[c], beta[c].normalized()};
-    bool concave = true, mirror = true;
-    for (int a = 0; a < nc; ++a)
-      for (int b = 0; b < nc; ++b) {
-        if (a == b) continue;
-        if ((planes[a].point - planes[b].point).dot(planes[b].normal) < -0.1 * config_.dx) concave = false;
+    bool concave = nc >= 2;
+    for (int a = 0; a < nc && concave; ++a)
+      for (int b = 0; b < nc; ++b)
+        if (a != b && (planes[a].point - planes[b].point).dot(planes[b].normal) < 0.25 * config_.dx) concave = false;
+    const double gain = concave ? kMaxConcaveGain : kMaxGain;
+    const Mat3 wall_only = singular_values_within(T, 1.0 / gain, kMaxSingular) ? T_inv : Mat3::Identity();
+    // Where a free surface also truncates the support, T holds its deficit too and T^-1
+    // would amplify the free-surface force, so the correction is blended off by omega. At
+    // the edges and corners of flat static walls that left the particles at the top of a
+    // 3D tank's vertical edges without ~60 % of their vertical support (-0.62 g at t = 0;
+    // the edge columns sank all run, bottom force +3.6 %). There the target is the force
+    // the particle would feel if the walls were fluid, the mirror images of its neighbours
+    // across the wall planes (moment T_m, kernel-gradient sum gamma_m). For
+    // p = p_i + G.(x - x_i), with r
+    // = gamma - sum_k f_k beta_k the free-surface residual of the consistency fit,
+    //   F_raw = -w_i (2 p_i r + T G),   F_m = -w_i (2 p_i gamma_m + T_m G),
+    // and along the walls (projector P_t; the normal part P_n keeps T^-1)
+    //   F = C F_raw + 2 w_i p_i P_t (T_m T^-1 r - gamma_m),   C = (P_t T_m + P_n) T^-1.
+    // Not applied at single walls (in a 2D tank it drove a 3.2e-3 m/s circulation up the
+    // wall columns) nor on bodies (the wedge's peak entry force +27 % instead of +20 %);
+    // the images' wall-normal force is left out because the wall loads do not see it
+    // (closed-box momentum imbalance 256 % with it). docs/validation.md has the numbers.
+    bool mirror = omega < 1.0 && concave;
+    for (int a = 0; a < nc && mirror; ++a)  // planes at right angles or facing each other
+      for (int b = a + 1; b < nc; ++b) {
         const double cosine = planes[a].normal.dot(planes[b].normal);
         if (std::abs(cosine) > 0.2 && cosine > -0.95) mirror = false;
       }
-    mirror = mirror && concave;
-    for (std::size_t k = k0; k < k1 && mirror; ++k) {
+    for (std::size_t k = k0; k < k1 && mirror; ++k) {  // flat (0.05 dx) static walls
+      const std::size_t b = wall_b_[k];
       double best_dot;
-      const WallPlane& plane = planes[nearest_cluster(elements_.n[wall_b_[k]], best_dot)];
-      mirror = std::abs((elements_.x[wall_b_[k]] - plane.point).dot(plane.normal)) <= 0.05 * config_.dx;
+      const WallPlane& plane = planes[nearest_cluster(elements_.n[b], best_dot)];
+      const std::size_t owner = static_cast<std::size_t>(elements_.owner[b]);
+      mirror = owner < elements_.owner_is_body.size() && !elements_.owner_is_body[owner] &&
+               std::abs((elements_.x[b] - plane.point).dot(plane.normal)) <= 0.05 * config_.dx;
     }
-    const double gain = nc >= 2 && concave ? kMaxConcaveGain : kMaxGain;
-    const Mat3 wall_only = singular_values_within(T, 1.0 / gain, kMaxSingular) ? T_inv : Mat3::Identity();
-    // The force is renormalised so that it is the one the particle would feel if the walls
-    // were fluid, the mirror images of its neighbours (moment T_m, kernel-gradient sum
-    // gamma_m). For p = p_i + G.(x - x_i), with r = gamma - sum_k f_k beta_k (non-zero
-    // where a free surface truncates the support too),
-    //   F_raw = -w_i (2 p_i r + T G),   F_m = -w_i (2 p_i gamma_m + T_m G),
-    // so F = C F_raw + 2 w_i p_i (C r - gamma_m) with C = T_m T^-1. Beside walls alone
-    // T_m is the lattice's own moment (~I) and C ~ T^-1: linear pressure fields balance
-    // as in the interior. Where a free surface also truncates the support (contact lines,
-    // the top of a tank's edges) T^-1 alone would amplify the free-surface force: without
-    // the mirror the fluid at the top of a 3D tank's vertical edges lacked ~40 % of its
-    // vertical support, the edge columns sank and the bottom read +3 %.
-    if (mirror && omega < 1.0) {
+    if (mirror) {
       Mat3 t_mirror = t_pairs;
       Vec3 gamma_mirror = gamma;
       mirrored_support(i, planes, nc, t_mirror, gamma_mirror);
@@ -389,8 +396,8 @@ void Solver::compute_wall_factors() {
         continue;
       }
     }
-    // Elsewhere (curved or convex walls): T^-1 where the walls explain the truncation,
-    // blended to no correction towards a free surface.
+    // Elsewhere: T^-1 where the walls explain the truncation, blended to no correction
+    // towards a free surface.
     wall_renorm_[i] = omega * wall_only + (1.0 - omega) * Mat3::Identity();
   }
 }

@@ -72,8 +72,11 @@ def test_heavy_square_rests_on_the_bed(runs):
     assert np.abs(lowest).max() < 0.1 * 0.02  # touching the bed (within 0.1 dx)
 
 
-@pytest.mark.xfail(strict=True, reason="measured 103 N/m (+5.4 %) over 3-4 s at dx 0.02 with the film pressure, swinging 47-107 N/m between half seconds (561 N/m without it)")
 def test_heavy_square_contact_force_balances_submerged_weight(runs):
+    """Measured 97.9 N/m (-0.2 %) over 3-4 s at dx 0.02 (98 N/m in both half seconds) since
+    the wall renormalisation accepts corrections up to x4 where walls face each other (the
+    gap between the square and the bed, 2026-12-17); 103.6 N/m (+5.6 %) before, 561 N/m
+    without the film pressure."""
     b, m = last_second(runs[2000])
     f = np.asarray(b["contact_fy"])[m].mean()
     assert f == pytest.approx((2000 - 1000) * 9.81 * 0.01, rel=0.02)

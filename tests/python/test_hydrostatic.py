@@ -80,21 +80,35 @@ def test_hydrostatic_renormalisation_off_is_the_old_scheme(run_scene, repo_root,
     assert summary["metrics"]["max_speed_m_s"] > 10 * 1e-3 * math.sqrt(G * 1.0)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "measured, 3D, dx = 0.05 m (10 particles per side), t = 5 s: bottom force +2.6 % of M g, "
-    "bottom-centre pressure -3.8 % of rho g H, spurious speed 9.7e-3 m/s against 2.2e-3"))
-def test_hydrostatic_3d_five_seconds(run_scene, repo_root, tmp_path):
-    _, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_3d/hydrostatic.toml", 5.0)
+@pytest.fixture(scope="module")
+def run_3d(run_scene, repo_root, tmp_path_factory):
+    out = tmp_path_factory.mktemp("hydrostatic_3d")
+    _, summary = _run(run_scene, repo_root, out, "examples/hydrostatic_3d/hydrostatic.toml", 5.0)
+    return summary, float(np.asarray(read_fluid_csv(out)["mass"])[-1])
+
+
+def test_hydrostatic_3d_five_seconds_loads(run_3d):
+    """3D, dx = 0.05 m (10 particles per side), t = 5 s: bottom force within 1 % of M g,
+    bottom-centre pressure within 1 % of rho g H. Measured +0.58 % and +0.95 % (before the
+    mirror images at the tank's edges, 2026-12-17: +3.6 % and -3.6 %, the edge columns sank)."""
+    summary, mass = run_3d
     m = summary["metrics"]
-    mass = float(np.asarray(read_fluid_csv(tmp_path)["mass"])[-1])
     assert m["walls"]["bottom"]["force_N"][2] == pytest.approx(-mass * G, rel=0.01)
     assert m["probes"]["bottom_centre"]["pressure_final_Pa"] == pytest.approx(RHO0 * G * 0.5, rel=0.01)
-    assert m["max_speed_m_s"] < 1e-3 * math.sqrt(G * 0.5)
 
 
-def test_hydrostatic_3d_stays_in_the_tank(run_scene, repo_root, tmp_path):
-    """3D, 5 s: no particle leaves the tank (before the wall renormalisation a corner
-    particle leaked through the bottom at 3.5 s) and the mass is exact."""
-    _, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_3d/hydrostatic.toml", 5.0)
+@pytest.mark.xfail(strict=True, reason=(
+    "measured, 3D, dx = 0.05 m (10 particles per side), t = 5 s: spurious speed 5.9e-3 m/s "
+    "against 2.2e-3 (2.4e-2 before the mirror images at the tank's edges)"))
+def test_hydrostatic_3d_five_seconds_speed(run_3d):
+    summary, _ = run_3d
+    assert summary["metrics"]["max_speed_m_s"] < 1e-3 * math.sqrt(G * 0.5)
+
+
+def test_hydrostatic_3d_stays_in_the_tank(run_3d):
+    """3D, 5 s: the run completes, no particle leaves the tank (before the wall
+    renormalisation a corner particle leaked through the bottom at 3.5 s) and the mass is
+    exact."""
+    summary, _ = run_3d
     assert summary["status"] == "completed"
     assert abs(summary["metrics"]["mass_relative_change"]) < 1e-12

@@ -1,0 +1,75 @@
+// The wall renormalisation at a 3D tank's edges and corners (solver.cpp,
+// compute_wall_factors; docs/validation.md, "the wall renormalisation"): in a tank at rest
+// on its initial hydrostatic lattice, the particles where walls meet the free surface or
+// each other must be balanced about as well as the free surface away from walls. Before
+// the mirror images, the top particle of a vertical edge started at -0.62 g (the edge
+// columns sank all run) and the corner particle at the bottom at -0.48 g (its correction
+// was refused: T's smallest singular value is 0.35).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sph_ale/config.hpp"
+#include "sph_ale/solver.hpp"
+
+using namespace sph_ale;
+
+namespace {
+
+constexpr double kG = 9.81;
+
+SimConfig tank_3d() {
+  SimConfig c;
+  c.dimension = 3;
+  c.dx = 0.05;
+  c.gravity = Vec3(0.0, 0.0, -kG);
+  c.domain_min = Vec3::Constant(-0.05);
+  c.domain_max = Vec3(0.55, 0.55, 0.8);
+  FluidBlockSpec b;
+  b.max = Vec3(0.5, 0.5, 0.5);
+  c.blocks.push_back(b);
+  WallSpec w;
+  w.name = "tank";
+  w.max = Vec3(0.5, 0.5, 0.75);
+  w.open_faces = {false, false, false, false, false, true};  // open at the top
+  c.walls.push_back(w);
+  return c;
+}
+
+// Vertical acceleration, in g, of the particle nearest to x.
+double vertical_acceleration(const Solver& s, const Vec3& x) {
+  const Particles& P = s.particles();
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < P.size(); ++i)
+    if ((P.x[i] - x).squaredNorm() < (P.x[best] - x).squaredNorm()) best = i;
+  EXPECT_LT((P.x[best] - x).norm(), 1e-9);
+  return P.dmom_dt[best].z() / (P.m[best] * kG);
+}
+
+}  // namespace
+
+TEST(WallRenormalisation, TankEdgesAndCornersAreBalanced) {
+  Solver s(tank_3d());
+  s.evaluate();
+  const double top = 0.475, first = 0.025, middle = 0.225;
+  // instantaneous values on the initial lattice (measured; before 2026-12-17 in brackets)
+  const double free_surface = vertical_acceleration(s, Vec3(middle, middle, top));  // -0.070 (same)
+  const double edge_top = vertical_acceleration(s, Vec3(first, first, top));        // -0.320 (-0.622)
+  const double corner = vertical_acceleration(s, Vec3(first, first, first));        // -0.004 (-0.483)
+  const double edge_mid = vertical_acceleration(s, Vec3(first, first, 0.275));      // -0.001 (-0.001)
+  std::printf("a_z / g: free surface %.3f, edge top %.3f, corner %.3f, edge middle %.3f\n", free_surface,
+              edge_top, corner, edge_mid);
+  EXPECT_GT(edge_top, -0.4);
+  EXPECT_LT(std::abs(corner), 0.05);
+  EXPECT_LT(std::abs(edge_mid), 0.02);
+}
+
+TEST(WallRenormalisation, OffLeavesEdgesAndCornersUnbalanced) {
+  // pins that the test above measures the correction (measured: -0.622 and -0.483)
+  SimConfig c = tank_3d();
+  c.wall_renormalisation = false;
+  Solver s(c);
+  s.evaluate();
+  EXPECT_LT(vertical_acceleration(s, Vec3(0.025, 0.025, 0.475)), -0.5);
+  EXPECT_LT(vertical_acceleration(s, Vec3(0.025, 0.025, 0.025)), -0.3);
+}
