@@ -19,9 +19,9 @@ namespace sph_ale {
 
 namespace {
 // Accepted corrections: T's singular values within [1 / gain, kMaxSingular], with the
-// gain 2 in general and 4 where the walls around a particle form a flat or concave
-// arrangement (a tank's edges and corners: in the first corner cell of a 3D tank T's
-// smallest singular value is 0.35)
+// gain 2 in general and 4 where two or more walls around a particle form a concave
+// arrangement (a tank's edges and corners, a body's face above the bed: in the first
+// corner cell of a 3D tank T's smallest singular value is 0.35)
 constexpr double kMaxSingular = 2.0, kMaxGain = 2.0, kMaxConcaveGain = 4.0;
 constexpr int kMaxClusters = 4;  // wall-normal clusters of one particle's elements
 
@@ -340,8 +340,10 @@ void Solver::compute_wall_factors() {
     // dx/4 in front of the others' planes (a tank's edges and corners; a convex body
     // corner has them behind)
     WallPlane planes[kMaxClusters];
-    for (int c = 0; c < nc; ++c) planes[c] = {centre[c] / weight[c], beta[c].normalized()};
+    for (int c = 0; c < nc; ++c)
+      if (weight[c] > 0.0) planes[c] = {centre[c] / weight[c], beta[c].normalized()};
     bool concave = nc >= 2;
+    for (int c = 0; c < nc; ++c) concave = concave && weight[c] > 0.0;
     for (int a = 0; a < nc && concave; ++a)
       for (int b = 0; b < nc; ++b)
         if (a != b && (planes[a].point - planes[b].point).dot(planes[b].normal) < 0.25 * config_.dx) concave = false;
@@ -353,9 +355,9 @@ void Solver::compute_wall_factors() {
     // 3D tank's vertical edges without ~60 % of their vertical support (-0.62 g at t = 0;
     // the edge columns sank all run, bottom force +3.6 %). There the target is the force
     // the particle would feel if the walls were fluid, the mirror images of its neighbours
-    // across the wall planes (moment T_m, kernel-gradient sum gamma_m). For
-    // p = p_i + G.(x - x_i), with r
-    // = gamma - sum_k f_k beta_k the free-surface residual of the consistency fit,
+    // across the wall planes (moment T_m, kernel-gradient sum gamma_m). For a linear
+    // p = p_i + G.(x - x_i), with r = gamma - sum_k f_k beta_k the free-surface residual
+    // of the consistency fit,
     //   F_raw = -w_i (2 p_i r + T G),   F_m = -w_i (2 p_i gamma_m + T_m G),
     // and along the walls (projector P_t; the normal part P_n keeps T^-1)
     //   F = C F_raw + 2 w_i p_i P_t (T_m T^-1 r - gamma_m),   C = (P_t T_m + P_n) T^-1.
