@@ -297,11 +297,11 @@ void Solver::compute_wall_factors() {
     };
     // first pass: cluster ids are recomputed identically in the second pass
     Vec3 centre[kMaxClusters];
+    for (Vec3& x : centre) x.setZero();
     double weight[kMaxClusters] = {};
     for (std::size_t k = k0; k < k1; ++k) {
       const std::size_t b = wall_b_[k];
       const int c = cluster_of(elements_.n[b]);
-      if (weight[c] == 0.0) centre[c].setZero();
       const double sw = elements_.area[b] * wall_w_[k];
       beta[c] += sw * elements_.n[b];
       centre[c] += sw * elements_.x[b];
@@ -333,9 +333,7 @@ void Solver::compute_wall_factors() {
     const double residual = (gamma - beta_fit).norm() * kernel_.h();
     const double omega = std::clamp((0.1 - residual) / 0.05, 0.0, 1.0);
     wall_omega_[i] = omega;
-    Mat3 T;
-    if (!config_.wall_renormalisation || !wall_response(i, t_pairs, T)) continue;
-    const Mat3 T_inv = T.inverse();
+    if (!config_.wall_renormalisation) continue;
     // The walls as planes, one per cluster; concave: two or more clusters, each at least
     // dx/4 in front of the others' planes (a tank's edges and corners; a convex body
     // corner has them behind)
@@ -347,6 +345,11 @@ void Solver::compute_wall_factors() {
     for (int a = 0; a < nc && concave; ++a)
       for (int b = 0; b < nc; ++b)
         if (a != b && (planes[a].point - planes[b].point).dot(planes[b].normal) < 0.25 * config_.dx) concave = false;
+    // a free surface alone in the support and no mirror possible: no correction (identity)
+    if (omega == 0.0 && !concave) continue;
+    Mat3 T;
+    if (!wall_response(i, t_pairs, T)) continue;
+    const Mat3 T_inv = T.inverse();
     const double gain = concave ? kMaxConcaveGain : kMaxGain;
     const Mat3 wall_only = singular_values_within(T, 1.0 / gain, kMaxSingular) ? T_inv : Mat3::Identity();
     // Where a free surface also truncates the support, T holds its deficit too and T^-1
