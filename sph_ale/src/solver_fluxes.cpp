@@ -1,0 +1,256 @@
+// Solver, part 3 of 3: the right-hand side of the SPH-ALE equations (DESIGN.md 2-3; Vila
+// 1999), evaluated at each Runge-Kutta stage. With w the particle volumes, u0 the transport
+// velocity and e_ij the unit vector from i to j:
+//   dm_i/dt     = - sum_j F^m_ij,    F^m_ij = 2 w_i w_j |W'_ij| rho* (u*_n - s_ij)
+//   d(m u)_i/dt = - sum_j F^q_ij + 2 w_i sum_b s_b p*_ib W~_ib n_b + m_i g,
+//                 F^q_ij = 2 w_i w_j |W'_ij| (rho* (u*_n - s_ij) u* + p* e_ij)
+//   dw_i/dt     = w_i [sum_j w_j (u0_j - u0_i) . grad W_ij - sum_b s_b (u_b - u0_i) . n_b W~_ib]
+// where s_ij = (u0_i + u0_j) / 2 . e_ij, (rho*, u*, p*) solve the linearised Riemann
+// problem (riemann.hpp) between MUSCL-reconstructed states (reconstruction.hpp) and p*_ib
+// the partial Riemann problem at wall element b. The momentum rate is multiplied by the
+// wall renormalisation (solver_wall_renormalisation.cpp); element loads follow paper eq. 4.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "sph_ale/domain_decomposition.hpp"
+#include "sph_ale/film_pressure.hpp"
+#include "sph_ale/solver.hpp"
+
+namespace sph_ale {
+
+// In 2D the z components of positions, velocities and gradients are zero: the loops over
+// pairs run on the leading Dim components only (Dim = 2 or 3, same arithmetic otherwise).
+template <int Dim>
+void Solver::compute_gradients() {
+  using VecD = Eigen::Matrix<double, Dim, 1>;
+  using MatD = Eigen::Matrix<double, Dim, Dim>;
+  Particles& P = particles_;
+  const std::size_t n = owned();
+#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
+  for (std::size_t i = 0; i < n; ++i) {
+    MatD M = MatD::Zero();
+    VecD gp = VecD::Zero();
+    MatD gu = MatD::Zero();
+    double ps = 0.0, us = 0.0;
+    const VecD xi = P.x[i].template head<Dim>();
+    const VecD ui = P.u[i].template head<Dim>();
+    const double pi = P.p[i];
+    for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+      const std::size_t j = pair_j_[k];
+      const VecD gw = P.w[j] * pair_grad_[k].template head<Dim>();
+      const double dp = P.p[j] - pi;
+      const VecD du = P.u[j].template head<Dim>() - ui;
+      M.noalias() += (P.x[j].template head<Dim>() - xi) * gw.transpose();
+      gp += dp * gw;
+      gu.noalias() += du * gw.transpose();
+      ps = std::max(ps, std::abs(dp));
+      us = std::max(us, du.norm());
+    }
+    // Renormalised gradient (Randles & Libersky 1996): exact for linear fields where the
+    // correction matrix is well conditioned; first order (zero slope) where it is not
+    // (free surface, isolated particles). Beside walls (edges and corners in 3D keep
+    // det M ~ 0.05-0.15) the truncation is geometric, not noise, so a lower bound holds.
+    const double det = M.determinant();
+    P.grad_p[i].setZero();
+    P.grad_u[i].setZero();
+    if (det > (wall_omega_[i] > 0.0 ? 0.01 : 0.1)) {
+      const MatD Minv = M.inverse();
+      // sum w_j df (x) gw = M^T grad f for linear f
+      P.grad_p[i].template head<Dim>() = Minv.transpose() * gp;
+      P.grad_u[i].template topLeftCorner<Dim, Dim>() = gu * Minv;
+    }
+    p_spread_[i] = ps;
+    u_spread_[i] = us;
+  }
+}
+
+void Solver::compute_gradients() {
+  Particles& P = particles_;
+  p_spread_.resize(P.size());
+  u_spread_.resize(P.size());
+  if (config_.dimension == 2) compute_gradients<2>();
+  else compute_gradients<3>();
+  if (decomp_) decomp_->exchange_halo_gradients(P, p_spread_, u_spread_, owned());
+}
+
+PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
+  const Particles& P = particles_;
+  if (config_.order < 2) return PrimitiveState{P.rho[i], P.p[i], P.c[i], P.u[i]};
+  const Vec3 d = at - P.x[i];
+  double dp = P.grad_p[i].dot(d);
+  Vec3 du = P.grad_u[i] * d;
+  // bounded by the spread of the neighbour values (no new extrema beyond the stencil's)
+  if (std::abs(dp) > p_spread_[i]) dp = std::copysign(p_spread_[i], dp);
+  const double dun = du.norm();
+  if (dun > u_spread_[i]) du *= u_spread_[i] / dun;
+  return PrimitiveState{P.rho[i] + dp / (P.c[i] * P.c[i]), P.p[i] + dp, P.c[i], P.u[i] + du};
+}
+
+// Pair fluxes, once per unordered pair (i < j, left state i, axis e_ij from i to j). The
+// stored value F_k = 2 w_i w_j |W'| (mass flux, momentum flux) leaves i and enters j, so
+// mass and momentum are conserved exactly whatever the summation order.
+template <int Dim, bool Muscl, Limiter Lim>
+void Solver::compute_pair_fluxes() {
+  const Particles& P = particles_;
+  const std::size_t n = owned();
+#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
+  for (std::size_t a = 0; a < n; ++a) {
+    using VecD = Eigen::Matrix<double, Dim, 1>;
+    using MatD = Eigen::Matrix<double, Dim, Dim>;
+    // particle a's values, loaded once for all its pairs
+    const VecD xa = P.x[a].template head<Dim>();
+    const VecD ua = P.u[a].template head<Dim>();
+    const VecD gpa = P.grad_p[a].template head<Dim>();
+    const MatD gua = P.grad_u[a].template topLeftCorner<Dim, Dim>();
+    const double pa = P.p[a], ca = P.c[a], rhoa = P.rho[a], inv_ca2 = 1.0 / (ca * ca);
+    const double wa2 = 2.0 * P.w[a];
+    const Vec3 u0a = P.u0[a];
+    for (std::size_t k = pair_start_[a]; k < pair_start_[a + 1]; ++k) {
+      const std::size_t b = pair_j_[k];
+      if (b < a) continue;
+      const double dw = pair_dw_[k];
+      if (!(dw > 0.0)) {  // at r = 2h the kernel gradient, and so the flux, vanishes
+        pair_flux_m_[k] = 0.0;
+        pair_flux_mom_[k].setZero();
+        continue;
+      }
+      const Vec3 e = pair_grad_[k] * (1.0 / dw);
+      PrimitiveState L, R;
+      if constexpr (Muscl) {
+        const VecD rab = P.x[b].template head<Dim>() - xa;
+        const double pb = P.p[b], cb = P.c[b];
+        const double pL = pa + limited_increment(0.5 * gpa.dot(rab), 0.5 * (pb - pa), Lim);
+        const double pR = pb + limited_increment(-0.5 * P.grad_p[b].template head<Dim>().dot(rab), 0.5 * (pa - pb), Lim);
+        const VecD ga = 0.5 * (gua * rab);
+        const VecD gb = -0.5 * (P.grad_u[b].template topLeftCorner<Dim, Dim>() * rab);
+        const VecD ub = P.u[b].template head<Dim>();
+        const VecD half = 0.5 * (ub - ua);
+        Vec3 uL = Vec3::Zero(), uR = Vec3::Zero();  // z stays 0 in 2D
+        for (int c = 0; c < Dim; ++c) {
+          uL[c] = ua[c] + limited_increment(ga[c], half[c], Lim);
+          uR[c] = ub[c] + limited_increment(gb[c], -half[c], Lim);
+        }
+        // density and sound speed linearised about each particle (acoustic solver)
+        L = PrimitiveState{rhoa + (pL - pa) * inv_ca2, pL, ca, uL};
+        R = PrimitiveState{P.rho[b] + (pR - pb) / (cb * cb), pR, cb, uR};
+      } else {
+        L = PrimitiveState{rhoa, pa, ca, P.u[a]};
+        R = PrimitiveState{P.rho[b], P.p[b], P.c[b], P.u[b]};
+      }
+      const double s = 0.5 * (u0a + P.u0[b]).dot(e);
+      const StarState st = solve_pair_riemann(L, R, e, s, eos_);
+      const double rel = st.un - s;
+      const double scale = wa2 * P.w[b] * dw;
+      pair_flux_m_[k] = scale * st.rho * rel;
+      pair_flux_mom_[k] = scale * (st.rho * rel * st.u + st.p * e);
+    }
+  }
+}
+
+template <int Dim>
+void Solver::compute_pair_fluxes() {
+  const bool muscl = config_.order >= 2;
+  switch (muscl ? config_.limiter : Limiter::None) {
+    case Limiter::None:
+      if (muscl) compute_pair_fluxes<Dim, true, Limiter::None>();
+      else compute_pair_fluxes<Dim, false, Limiter::None>();
+      break;
+    case Limiter::Minmod: compute_pair_fluxes<Dim, true, Limiter::Minmod>(); break;
+    case Limiter::VanLeer: compute_pair_fluxes<Dim, true, Limiter::VanLeer>(); break;
+    case Limiter::VanAlbada: compute_pair_fluxes<Dim, true, Limiter::VanAlbada>(); break;
+  }
+}
+
+void Solver::compute_fluxes() {
+  if (config_.dimension == 2) compute_pair_fluxes<2>();
+  else compute_pair_fluxes<3>();
+
+  Particles& P = particles_;
+  const std::size_t n = owned();
+  const Vec3 g = config_.gravity;
+  const SurfaceElements& E = elements_;
+  const double pmin = config_.wall_min_pressure;
+#pragma omp parallel for schedule(dynamic, 256) if (parallel_)
+  for (std::size_t i = 0; i < n; ++i) {
+    double dm = 0.0, dw = 0.0;
+    Vec3 dmom = Vec3::Zero();
+    const double wi = P.w[i];
+    for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+      const std::size_t j = pair_j_[k];
+      dw += P.w[j] * (P.u0[j] - P.u0[i]).dot(pair_grad_[k]);
+      if (i < j) {
+        dm -= pair_flux_m_[k];
+        dmom -= pair_flux_mom_[k];
+      } else {
+        const std::size_t r = pair_reverse_[k];
+        dm += pair_flux_m_[r];
+        dmom += pair_flux_mom_[r];
+      }
+    }
+    // boundary surface elements: partial Riemann problems
+    Vec3 dmom_wall = Vec3::Zero();
+    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
+      const std::size_t bidx = wall_b_[k];
+      const double W = wall_w_[k];
+      const PrimitiveState L = wall_side_state(i, E.x[bidx]);
+      const StarState st = solve_wall_riemann(L, E.n[bidx], E.u[bidx], eos_);
+      // a wall pushes but does not pull: below wall_min_pressure the fluid separates
+      const double pstar = std::max(st.p, pmin);
+      wall_pstar_[k] = pstar;
+      dmom_wall += 2.0 * E.area[bidx] * W * pstar * E.n[bidx];
+      dw -= E.area[bidx] * (E.u[bidx] - P.u0[i]).dot(E.n[bidx]) * W;
+    }
+    P.dm_dt[i] = dm;
+    P.dmom_dt[i] = wall_renorm_[i] * (dmom + wi * dmom_wall) + wall_surface_force_[i] + P.m[i] * g;
+    P.dw_dt[i] = wi * dw;
+    P.dx_dt[i] = P.u0[i];
+  }
+}
+
+void Solver::compute_element_loads() {
+  // P_b = sum_i 2 w_i P*_ib W_ib (paper eq. 4) from the values the fluxes used; a serial
+  // pass over the particle-element pairs keeps the sum deterministic.
+  SurfaceElements& E = elements_;
+  const Particles& P = particles_;
+  std::fill(E.pressure.begin(), E.pressure.end(), 0.0);
+  std::fill(E.pressure_shepard.begin(), E.pressure_shepard.end(), 0.0);  // holds the weights first
+  for (std::size_t i = 0; i < owned(); ++i)
+    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
+      E.pressure[wall_b_[k]] += 2.0 * P.w[i] * wall_pstar_[k] * wall_w_[k];
+      E.pressure_shepard[wall_b_[k]] += 2.0 * P.w[i] * wall_w_[k];
+    }
+  if (element_reduction_) {
+    element_reduction_(E.pressure.data(), E.pressure_shepard.data(), E.size());
+  } else if (decomp_ && E.size() > 0) {  // every rank holds every element: sum the ranks' parts
+    decomp_->sum(E.pressure.data(), static_cast<int>(E.size()));
+    decomp_->sum(E.pressure_shepard.data(), static_cast<int>(E.size()));
+  }
+  // Loads. Without the wall renormalisation, eq. 4 keeps the exchanged momentum exact
+  // (tests/unit/test_conservation.cpp). With it, the fluid no longer receives exactly
+  // -s_b P_b n_b and the load that matches the fluid's state is the local pressure: on a
+  // wetted element the Shepard value P_b / N_b (kernel sum N_b = sum 2 w W~: ~1 on a flat
+  // wall, 0.75 at a 2D corner, where eq. 4 under-reads the pressure by 25 %); where only a
+  // few particles touch the element's support (N_b <= 0.3: contact lines, droplets) eq. 4
+  // itself, which tapers the load with the wetted fraction; linear in between.
+  const bool local_load = config_.wall_renormalisation;
+  element_weight_.resize(E.size());
+  element_load_pressure_.resize(E.size());
+  for (std::size_t b = 0; b < E.size(); ++b) {
+    const double norm = E.pressure_shepard[b];
+    element_weight_[b] = norm;
+    E.pressure_shepard[b] = norm > 0.0 ? E.pressure[b] / norm : 0.0;
+    double load_pressure = E.pressure[b];
+    if (local_load && norm > 0.0) {
+      const double wet = element_wetness(norm);
+      load_pressure = E.pressure[b] / (wet * norm + (1.0 - wet));
+    }
+    E.force[b] = -E.area[b] * load_pressure * E.n[b];
+    element_load_pressure_[b] = load_pressure;
+  }
+  if (config_.film_pressure)
+    film_ = apply_film_pressure(E, element_weight_, element_load_pressure_, element_grid_, kernel_.support(), config_.rho0, config_.gravity, film_work_);
+}
+
+}  // namespace sph_ale
