@@ -1,4 +1,4 @@
-// The wall renormalisation at a 3D tank's edges and corners (solver.cpp,
+// The wall renormalisation at a 3D tank's edges and corners (solver_wall_renormalisation.cpp,
 // compute_wall_factors; docs/validation.md, "the wall renormalisation"): in a tank at rest
 // on its initial hydrostatic lattice, the particles where walls meet the free surface or
 // each other must be balanced about as well as the free surface away from walls. Before

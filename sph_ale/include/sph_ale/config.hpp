@@ -62,7 +62,7 @@ struct SimConfig {
   double t_end = 1.0;       // s
   double max_density_ratio = 0.2;  // |rho/rho0 - 1| above this is a blow-up
   // Near walls, multiply the pressure/flux force of a particle by T_i^-1, where T_i is the
-  // discrete response of that force to a linear pressure field (see solver.cpp), so that
+  // discrete response of that force to a linear pressure field (see solver_wall_renormalisation.cpp), so that
   // hydrostatic states balance exactly. Breaks exact fluid-wall momentum exchange by the
   // size of the correction; false keeps the scheme exactly conservative.
   bool wall_renormalisation = true;

@@ -55,7 +55,7 @@ struct SurfaceElements {
 
 // Wetted fraction of an element from its kernel sum N_b = sum_j 2 w_j W~_bj (~1 on a flat
 // wetted wall): 0 at N_b <= 0.3 (contact lines, droplets), 1 at N_b >= 0.5, linear between.
-// Blends the element's load (solver.cpp) and marks dry elements (film_pressure.cpp).
+// Blends the element's load (solver_fluxes.cpp) and marks dry elements (film_pressure.cpp).
 inline double element_wetness(double weight) { return std::clamp((weight - 0.3) / 0.2, 0.0, 1.0); }
 
 // Two surfaces face each other (a film between two solids) when their normals into the

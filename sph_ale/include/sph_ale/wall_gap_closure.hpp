@@ -1,7 +1,7 @@
 // Wall gap closure: an ALE transport-velocity correction that keeps the fluid against walls.
 //
 // The partial-Riemann wall flux balances a particle's pressure at any distance from a wall
-// (the consistency factors of solver.cpp make sum_k f_k beta_k = gamma_i there), so once a
+// (the consistency factors of solver_wall_renormalisation.cpp make sum_k f_k beta_k = gamma_i there), so once a
 // moving body has pushed the fluid away nothing brings it back: beside a floating body the
 // nearest particles sat 1.4 dx from its faces, and the body floated too high. A particle of
 // the first row (no neighbour between it and its nearest wall element b) whose distance
