@@ -126,6 +126,7 @@ void Solver::build_neighbours() {
   wall_renorm_.resize(n);
   wall_omega_.resize(n);
   wall_surface_force_.resize(n);
+  wall_image_normal_force_.resize(n);
 
   // One pass over the cells: each thread lists the pairs of a contiguous block of
   // particles into its own buffers (capacity kept between stages), then the blocks are

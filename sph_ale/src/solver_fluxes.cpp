@@ -51,11 +51,15 @@ void Solver::compute_gradients() {
     // Renormalised gradient (Randles & Libersky 1996): exact for linear fields where the
     // correction matrix is well conditioned; first order (zero slope) where it is not
     // (free surface, isolated particles). Beside walls (edges and corners in 3D keep
-    // det M ~ 0.05-0.15) the truncation is geometric, not noise, so a lower bound holds.
+    // det M ~ 0.05-0.15, a contact line of a wall and the free surface ~0.08) the
+    // truncation is geometric, not noise, so a lower bound holds wherever a wall element
+    // is in the support. (With the bound only where the walls explain the truncation, the
+    // contact-line particles of a 3D tank lost their slope and started at -0.49 g.)
     const double det = M.determinant();
     P.grad_p[i].setZero();
     P.grad_u[i].setZero();
-    if (det > (wall_omega_[i] > 0.0 ? 0.01 : 0.1)) {
+    const bool beside_wall = wall_start_[i] != wall_start_[i + 1];
+    if (det > (beside_wall ? 0.01 : 0.1)) {
       const MatD Minv = M.inverse();
       // sum w_j df (x) gw = M^T grad f for linear f
       P.grad_p[i].template head<Dim>() = Minv.transpose() * gp;
@@ -221,11 +225,28 @@ void Solver::compute_element_loads() {
       E.pressure[wall_b_[k]] += 2.0 * P.w[i] * wall_pstar_[k] * wall_w_[k];
       E.pressure_shepard[wall_b_[k]] += 2.0 * P.w[i] * wall_w_[k];
     }
+  // The reaction of the mirror images' wall-normal force (compute_wall_factors) as a
+  // pressure on the particle's elements, shared in proportion to s_b W~_ib:
+  //   q_b = sum_i (s_b W~_ib / sum_c s_c W~_ic) (F_img,i . n_b) / s_b
+  image_pressure_.assign(E.size(), 0.0);
+  for (std::size_t i = 0; i < owned(); ++i) {
+    const Vec3& f = wall_image_normal_force_[i];
+    if (f.squaredNorm() == 0.0) continue;
+    double sum = 0.0;
+    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) sum += E.area[wall_b_[k]] * wall_w_[k];
+    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
+      const std::size_t b = wall_b_[k];
+      image_pressure_[b] += wall_w_[k] / sum * f.dot(E.n[b]);
+    }
+  }
   if (element_reduction_) {
+    image_weight_ = E.pressure_shepard;  // this rank's part: marks the elements it touched
     element_reduction_(E.pressure.data(), E.pressure_shepard.data(), E.size());
+    element_reduction_(image_pressure_.data(), image_weight_.data(), E.size());  // collective: every rank calls
   } else if (decomp_ && E.size() > 0) {  // every rank holds every element: sum the ranks' parts
     decomp_->sum(E.pressure.data(), static_cast<int>(E.size()));
     decomp_->sum(E.pressure_shepard.data(), static_cast<int>(E.size()));
+    decomp_->sum(image_pressure_.data(), static_cast<int>(E.size()));
   }
   // Loads. Without the wall renormalisation, eq. 4 keeps the exchanged momentum exact
   // (tests/unit/test_conservation.cpp). With it, the fluid no longer receives exactly
@@ -246,6 +267,7 @@ void Solver::compute_element_loads() {
       const double wet = element_wetness(norm);
       load_pressure = E.pressure[b] / (wet * norm + (1.0 - wet));
     }
+    load_pressure += image_pressure_[b];
     E.force[b] = -E.area[b] * load_pressure * E.n[b];
     element_load_pressure_[b] = load_pressure;
   }

@@ -44,6 +44,7 @@ void Solver::compute_wall_factors() {
     const std::size_t k0 = wall_start_[i], k1 = wall_start_[i + 1];
     wall_renorm_[i].setIdentity();
     wall_surface_force_[i].setZero();
+    wall_image_normal_force_[i].setZero();
     wall_omega_[i] = 0.0;
     if (k0 == k1) continue;
     // one pass over the pairs: gamma_i and the pair part of T_i (wall renormalisation)
@@ -128,7 +129,8 @@ void Solver::compute_wall_factors() {
       for (int b = 0; b < nc; ++b)
         if (a != b && (planes[a].point - planes[b].point).dot(planes[b].normal) < 0.25 * config_.dx) concave = false;
     // a free surface alone in the support and no mirror possible: no correction (identity)
-    if (omega == 0.0 && !concave) continue;
+    const bool single = nc == 1;
+    if (omega == 0.0 && !concave && !single) continue;
     Mat3 T;
     if (!wall_response(i, t_pairs, T)) continue;
     const Mat3 T_inv = T.inverse();
@@ -144,13 +146,17 @@ void Solver::compute_wall_factors() {
     // p = p_i + G.(x - x_i), with r = gamma - sum_k f_k beta_k the free-surface residual
     // of the consistency fit,
     //   F_raw = -w_i (2 p_i r + T G),   F_m = -w_i (2 p_i gamma_m + T_m G),
-    // and along the walls (projector P_t; the normal part P_n keeps T^-1)
-    //   F = C F_raw + 2 w_i p_i P_t (T_m T^-1 r - gamma_m),   C = (P_t T_m + P_n) T^-1.
-    // Not applied at single walls (in a 2D tank it drove a 3.2e-3 m/s circulation up the
-    // wall columns) nor on bodies (the wedge's peak entry force +27 % instead of +20 %);
-    // the images' wall-normal force is left out because the wall loads do not see it
-    // (closed-box momentum imbalance 256 % with it). docs/validation.md has the numbers.
-    bool mirror = omega < 1.0 && concave;
+    // with P_f the directions in which the images' force is taken (P_f = I at a single
+    // wall, P_f = P_t, along the walls, at edges and corners where the normal part keeps T^-1)
+    //   F = C F_raw + 2 w_i p_i P_f (T_m T^-1 r - gamma_m),   C = (P_f T_m + I - P_f) T^-1.
+    // At a single wall the images' wall-normal force is a push of the wall: the element
+    // loads carry its reaction (compute_element_loads). On the initial lattice of a 3D tank
+    // every particle at a wall then starts as the free surface away from walls does
+    // (-0.07 g; tests/unit/test_wall_renormalisation.cpp). Not applied on bodies (the
+    // wedge's peak entry force +27 % instead of +20 %) nor where the free surface is not
+    // in the support (omega = 1: images everywhere gave a tank at rest to 3e-4 m/s but a
+    // closed-box momentum imbalance of 257 %). docs/validation.md has the numbers.
+    bool mirror = omega < 1.0 && (concave || single);
     for (int a = 0; a < nc && mirror; ++a)  // planes at right angles or facing each other
       for (int b = a + 1; b < nc; ++b) {
         const double cosine = planes[a].normal.dot(planes[b].normal);
@@ -176,10 +182,17 @@ void Solver::compute_wall_factors() {
         if (!repeated) P_n += planes[a].normal * planes[a].normal.transpose();
       }
       const Mat3 P_t = Mat3::Identity() - P_n;
-      const Mat3 C = (P_t * t_mirror + P_n) * T_inv;
+      // at a single wall the images' force in full (P_f = I), at edges and corners along
+      // the walls only (P_f = P_t; with the normal part too the closed-box imbalance rose
+      // from 13 to 65 %)
+      const Mat3 P_f = single ? Mat3::Identity() : P_t;
+      const Mat3 C = (P_f * t_mirror + (Mat3::Identity() - P_f)) * T_inv;
       if (singular_values_within(C, 1.0 / gain, gain)) {
         wall_renorm_[i] = omega * wall_only + (1.0 - omega) * C;
-        wall_surface_force_[i] = (1.0 - omega) * 2.0 * P.w[i] * P.p[i] * P_t * (t_mirror * T_inv * (gamma - beta_fit) - gamma_mirror);
+        const Vec3 S = (1.0 - omega) * 2.0 * P.w[i] * P.p[i] * (t_mirror * T_inv * (gamma - beta_fit) - gamma_mirror);
+        wall_surface_force_[i] = P_f * S;
+        // its wall-normal part is a push of the wall: the loads carry its reaction
+        if (single) wall_image_normal_force_[i] = P_n * S;
         continue;
       }
     }

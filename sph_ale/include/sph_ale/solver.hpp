@@ -190,6 +190,8 @@ class Solver {
   std::vector<double> wall_pstar_;  // P* of each particle-element pair
   std::vector<Mat3> wall_renorm_;   // T_i^-1 near walls, identity elsewhere
   std::vector<Vec3> wall_surface_force_;  // free-surface force correction beside walls (zero elsewhere)
+  std::vector<Vec3> wall_image_normal_force_;  // wall-normal part of the images' force (single walls)
+  std::vector<double> image_pressure_, image_weight_;  // its reaction on the elements, per element
   std::vector<double> wall_omega_;  // 1: truncation explained by walls, 0: free surface
   std::vector<double> element_weight_;  // N_b = sum_j 2 w_j W~_bj of the last stage
   std::vector<double> element_load_pressure_;  // pressure of each element's fluid load
