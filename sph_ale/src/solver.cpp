@@ -125,6 +125,7 @@ void Solver::build_neighbours() {
   wall_start_.resize(n + 1);
   wall_renorm_.resize(n);
   wall_omega_.resize(n);
+  wall_mirrored_.resize(n);
   wall_surface_force_.resize(n);
   wall_image_normal_force_.resize(n);
 

@@ -51,14 +51,14 @@ void Solver::compute_gradients() {
     // Renormalised gradient (Randles & Libersky 1996): exact for linear fields where the
     // correction matrix is well conditioned; first order (zero slope) where it is not
     // (free surface, isolated particles). Beside walls (edges and corners in 3D keep
-    // det M ~ 0.05-0.15, a contact line of a wall and the free surface ~0.08) the
-    // truncation is geometric, not noise, so a lower bound holds wherever a wall element
-    // is in the support. (With the bound only where the walls explain the truncation, the
-    // contact-line particles of a 3D tank lost their slope and started at -0.49 g.)
+    // det M ~ 0.05-0.15) the truncation is geometric, not noise, so a lower bound holds;
+    // with numerics.free_surface_images also at the mirrored particles (a contact line of a
+    // wall and the free surface has det M ~ 0.08: without its slope the images' force,
+    // exact for linear fields, left those particles at -0.32 g instead of -0.07 g).
     const double det = M.determinant();
     P.grad_p[i].setZero();
     P.grad_u[i].setZero();
-    const bool beside_wall = wall_start_[i] != wall_start_[i + 1];
+    const bool beside_wall = wall_omega_[i] > 0.0 || (config_.free_surface_images && wall_mirrored_[i]);
     if (det > (beside_wall ? 0.01 : 0.1)) {
       const MatD Minv = M.inverse();
       // sum w_j df (x) gw = M^T grad f for linear f
@@ -239,14 +239,15 @@ void Solver::compute_element_loads() {
       image_pressure_[b] += wall_w_[k] / sum * f.dot(E.n[b]);
     }
   }
+  const bool images = config_.free_surface_images;  // the same on every rank
   if (element_reduction_) {
-    image_weight_ = E.pressure_shepard;  // this rank's part: marks the elements it touched
+    if (images) image_weight_ = E.pressure_shepard;  // this rank's part: marks the elements it touched
     element_reduction_(E.pressure.data(), E.pressure_shepard.data(), E.size());
-    element_reduction_(image_pressure_.data(), image_weight_.data(), E.size());  // collective: every rank calls
+    if (images) element_reduction_(image_pressure_.data(), image_weight_.data(), E.size());  // collective
   } else if (decomp_ && E.size() > 0) {  // every rank holds every element: sum the ranks' parts
     decomp_->sum(E.pressure.data(), static_cast<int>(E.size()));
     decomp_->sum(E.pressure_shepard.data(), static_cast<int>(E.size()));
-    decomp_->sum(image_pressure_.data(), static_cast<int>(E.size()));
+    if (images) decomp_->sum(image_pressure_.data(), static_cast<int>(E.size()));
   }
   // Loads. Without the wall renormalisation, eq. 4 keeps the exchanged momentum exact
   // (tests/unit/test_conservation.cpp). With it, the fluid no longer receives exactly

@@ -46,6 +46,7 @@ void Solver::compute_wall_factors() {
     wall_surface_force_[i].setZero();
     wall_image_normal_force_[i].setZero();
     wall_omega_[i] = 0.0;
+    wall_mirrored_[i] = 0;
     if (k0 == k1) continue;
     // one pass over the pairs: gamma_i and the pair part of T_i (wall renormalisation)
     Vec3 gamma = Vec3::Zero();
@@ -129,7 +130,12 @@ void Solver::compute_wall_factors() {
       for (int b = 0; b < nc; ++b)
         if (a != b && (planes[a].point - planes[b].point).dot(planes[b].normal) < 0.25 * config_.dx) concave = false;
     // a free surface alone in the support and no mirror possible: no correction (identity)
-    const bool single = nc == 1;
+    // a single wall: mirrored only within a support of the free surface, where the pressure
+    // is below that of a column one support tall (deeper, a residual of the consistency fit
+    // is disorder, and the images' force, ~p, pushed particles through the bed under a
+    // resting body)
+    const double surface_layer_pressure = config_.rho0 * config_.gravity.norm() * kernel_.support();
+    const bool single = config_.free_surface_images && nc == 1 && P.p[i] < surface_layer_pressure;
     if (omega == 0.0 && !concave && !single) continue;
     Mat3 T;
     if (!wall_response(i, t_pairs, T)) continue;
@@ -193,6 +199,7 @@ void Solver::compute_wall_factors() {
         wall_surface_force_[i] = P_f * S;
         // its wall-normal part is a push of the wall: the loads carry its reaction
         if (single) wall_image_normal_force_[i] = P_n * S;
+        wall_mirrored_[i] = 1;
         continue;
       }
     }

@@ -2,12 +2,11 @@
 et al. 2011; issue 2): H = 0.6 m, W = 1.2 m, tank 3.22 m, sensor at y = 0.160 m on the
 right wall. Axes t sqrt(g/H), p/(rho g H). Run at dx = 0.02 m (1800 particles).
 
-Measured at dx = 0.02 m: first impact (|p| > 0.1 rho g H) at 2.50 against 2.49 in the
-experiment; first-impact peak (running mean over 0.1) 0.47 against 0.69 (since the mirror
-images at single walls and the MUSCL slope at contact lines of 2026-12-17: the surge along
-the bed is a layer with a free surface; 0.12 with images at the tank's corners only, 0.31
-before any; 0.16 at dx = 0.01 m before them). With numerics.wall_renormalisation = false
-the peak is 0.55 at dx = 0.02 m.
+Measured at dx = 0.02 m: first impact (|p| > 0.1 rho g H) at 2.55 against 2.49 in the
+experiment; first-impact peak (running mean over 0.1) 0.12 against 0.69 (0.31 before the
+corner corrections of 2026-12-17; 0.16 at dx = 0.01 m before them). With
+numerics.wall_renormalisation = false the peak is 0.55 at dx = 0.02 m: the renormalisation
+that makes tanks at rest stay at rest damps the corner impact.
 """
 import sys
 from pathlib import Path
@@ -41,11 +40,11 @@ def buchner(run_scene, repo_root, tmp_path_factory):
 def test_first_impact_arrives_on_time(buchner):
     summary, (s_on, _, _), (e_on, _, _) = buchner
     assert summary["status"] == "completed"
-    assert s_on is not None and abs(s_on - e_on) < 0.12, (s_on, e_on)  # measured +0.01 (+0.05 before 2026-12-17)
+    assert s_on is not None and abs(s_on - e_on) < 0.12, (s_on, e_on)  # measured +0.07
 
 
-@pytest.mark.xfail(strict=True, reason="measured first-impact peak 0.47 rho g H vs 0.69 at dx = 0.02 m (0.12 with images "
-                                       "at the tank's corners only, 0.31 before any, 2026-12-17)")
+@pytest.mark.xfail(strict=True, reason="measured first-impact peak 0.12 rho g H vs 0.69 at dx = 0.02 m (0.31 before the "
+                                       "mirror images and the x4 bound at the tank's corners, 2026-12-17)")
 def test_first_impact_peak(buchner):
     _, (_, _, s_pk), (_, _, e_pk) = buchner
     assert s_pk == pytest.approx(e_pk, rel=0.2)

@@ -16,9 +16,9 @@ G = 9.81
 RHO0 = 1000.0
 
 
-def _run(run_scene, repo_root, tmp_path, scene, t_end, check=True):
+def _run(run_scene, repo_root, tmp_path, scene, t_end, check=True, extra=()):
     sets = ["numerics.dx=0.05", "output.vtk=false", f"numerics.t_end={t_end}",
-            "output.interval=0.25", "output.progress=false"]
+            "output.interval=0.25", "output.progress=false", *extra]
     return run_scene(repo_root / scene, tmp_path, sets=sets, check=check)
 
 
@@ -62,11 +62,10 @@ def test_hydrostatic_2d_long_run_stays_at_rest(long_run):
     assert ke.max() < 1e-5 * 98.0 * 1000  # far below M g x 1 cm
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "measured: after 5 s the spurious speed stays at 1.1-2.3e-3 m/s but bursts to 3.0-3.5e-3 "
+    "at 38-39 s and 59-60 s, above 1e-3 sqrt(g H) = 3.1e-3 m/s (2D, dx = 0.05)"))
 def test_hydrostatic_2d_long_run_spurious_speed(long_run):
-    """Below 1e-3 sqrt(g H) after 5 s. Measured: 2.92e-3 m/s at 5 s (the end of the start-up
-    circulation up the wall columns), 1.5e-3 by 9 s, 3.3-4.7e-4 from 20 s to 60 s. Before the
-    images at single walls (2026-12-17): 1.1-2.3e-3 with bursts to 3.2-3.5e-3 at 38-39 s and
-    51-60 s."""
     _, (t, speed, _ke) = long_run
     assert speed[t >= 5.0].max() < 1e-3 * math.sqrt(G * 1.0)
 
@@ -90,21 +89,18 @@ def run_3d(run_scene, repo_root, tmp_path_factory):
 
 def test_hydrostatic_3d_five_seconds_loads(run_3d):
     """3D, dx = 0.05 m (10 particles per side), t = 5 s: bottom force within 1 % of M g,
-    bottom-centre pressure within 1 % of rho g H. Measured -0.51 % and -0.24 % (+0.58 % and
-    +0.95 % with images at the edges only; before any mirror images, 2026-12-17: +3.6 % and
-    -3.6 %, the edge columns sank)."""
+    bottom-centre pressure within 1 % of rho g H. Measured +0.58 % and +0.95 % (before the
+    mirror images at the tank's edges, 2026-12-17: +3.6 % and -3.6 %, the edge columns sank)."""
     summary, mass = run_3d
     m = summary["metrics"]
     assert m["walls"]["bottom"]["force_N"][2] == pytest.approx(-mass * G, rel=0.01)
     assert m["probes"]["bottom_centre"]["pressure_final_Pa"] == pytest.approx(RHO0 * G * 0.5, rel=0.01)
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "measured, 3D, dx = 0.05 m (10 particles per side), t = 5 s: spurious speed 5.9e-3 m/s "
+    "against 2.2e-3 (2.4e-2 before the mirror images at the tank's edges)"))
 def test_hydrostatic_3d_five_seconds_speed(run_3d):
-    """3D, dx = 0.05 m, t = 5 s: spurious speed below 1e-3 sqrt(g H) = 2.2e-3 m/s. Measured
-    2.12e-3 (the vertical edge columns near the top); in longer runs 2.3-2.4e-3 at 6-8 s and
-    2.1e-3 at 10 s, so the margin is thin. Before the images at single walls and the MUSCL
-    slope at contact lines (2026-12-17): 5.9e-3, the contact-line particles creeping along
-    the walls; before the images at the edges: 2.4e-2."""
     summary, _ = run_3d
     assert summary["metrics"]["max_speed_m_s"] < 1e-3 * math.sqrt(G * 0.5)
 
@@ -116,3 +112,26 @@ def test_hydrostatic_3d_stays_in_the_tank(run_3d):
     summary, _ = run_3d
     assert summary["status"] == "completed"
     assert abs(summary["metrics"]["mass_relative_change"]) < 1e-12
+
+
+# numerics.free_surface_images (off by default): mirror images also at single walls near the
+# free surface, the MUSCL slope kept there. The tanks at rest meet every 5 s target with it;
+# docs/validation.md says why it is not the default (a heavy body landing on the bed).
+IMAGES = ("numerics.free_surface_images=true",)
+
+
+@pytest.mark.parametrize("scene, depth, axis", [
+    ("examples/hydrostatic_2d/hydrostatic.toml", 1.0, 1),
+    ("examples/hydrostatic_3d/hydrostatic.toml", 0.5, 2),
+])
+def test_free_surface_images_keep_tanks_at_rest(run_scene, repo_root, tmp_path, scene, depth, axis):
+    """5 s, dx = 0.05 m: bottom force and centre pressure within 1 %, spurious speed below
+    1e-3 sqrt(g H). Measured: 2D +0.12 % / +0.21 % / 2.92e-3 m/s (target 3.13e-3; 60 s: no
+    bursts, 3.3-4.7e-4 m/s from 20 s); 3D -0.51 % / -0.24 % / 2.12e-3 m/s (target 2.2e-3;
+    2.3-2.4e-3 at 6-8 s: a thin margin; 5.9e-3 without the key)."""
+    _, summary = _run(run_scene, repo_root, tmp_path, scene, 5.0, extra=IMAGES)
+    m = summary["metrics"]
+    mass = float(np.asarray(read_fluid_csv(tmp_path)["mass"])[-1])
+    assert m["walls"]["bottom"]["force_N"][axis] == pytest.approx(-mass * G, rel=0.01)
+    assert m["probes"]["bottom_centre"]["pressure_final_Pa"] == pytest.approx(RHO0 * G * depth, rel=0.01)
+    assert m["max_speed_m_s"] < 1e-3 * math.sqrt(G * depth)

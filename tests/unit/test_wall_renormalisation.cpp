@@ -5,9 +5,12 @@
 // usual truncation of the free surface). Before the mirror images, the top particle of a
 // vertical edge started at -0.62 g (the edge columns sank all run) and the corner particle
 // at the bottom at -0.48 g (its correction was refused: T's smallest singular value is
-// 0.35); with images at edges only, the edge top started at -0.32 g and the contact line
-// of a single wall at -0.49 g (its particles had lost their MUSCL slope, det M ~ 0.08
-// below the free-surface bound 0.1), and those particles crept along the walls at 7e-3 m/s.
+// 0.35). With images at the edges (the default) the edge top starts at -0.32 g and the
+// contact line of a single wall at -0.49 g (those particles creep along the walls at
+// 7e-3 m/s); numerics.free_surface_images adds images at single walls near the free
+// surface and keeps the MUSCL slope of every mirrored particle (det M ~ 0.08 there, below
+// the free-surface bound 0.1): then every particle at a wall starts as the free surface
+// away from walls does.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -57,13 +60,30 @@ TEST(WallRenormalisation, TankEdgesAndCornersAreBalanced) {
   const double top = 0.475, first = 0.025, middle = 0.225;
   // instantaneous values on the initial lattice (measured; before 2026-12-17 in brackets)
   const double free_surface = vertical_acceleration(s, Vec3(middle, middle, top));  // -0.070 (same)
-  const double edge_top = vertical_acceleration(s, Vec3(first, first, top));        // -0.070 (-0.622)
-  const double wall_top = vertical_acceleration(s, Vec3(middle, first, top));       // -0.070 (-0.493)
-  const double wall_second = vertical_acceleration(s, Vec3(middle, first, top - 0.05));  // +0.137 (+0.069)
+  const double edge_top = vertical_acceleration(s, Vec3(first, first, top));        // -0.320 (-0.622)
+  const double wall_top = vertical_acceleration(s, Vec3(middle, first, top));       // -0.493 (same)
   const double corner = vertical_acceleration(s, Vec3(first, first, first));        // -0.004 (-0.483)
   const double edge_mid = vertical_acceleration(s, Vec3(first, first, 0.275));      // -0.001 (-0.001)
-  std::printf("a_z / g: free surface %.3f, edge top %.3f, wall top %.3f, second row %.3f, corner %.3f, edge middle %.3f\n",
-              free_surface, edge_top, wall_top, wall_second, corner, edge_mid);
+  std::printf("a_z / g: free surface %.3f, edge top %.3f, wall top %.3f, corner %.3f, edge middle %.3f\n",
+              free_surface, edge_top, wall_top, corner, edge_mid);
+  EXPECT_GT(edge_top, -0.4);
+  EXPECT_LT(std::abs(corner), 0.05);
+  EXPECT_LT(std::abs(edge_mid), 0.02);
+}
+
+TEST(WallRenormalisation, FreeSurfaceImagesBalanceTheContactLines) {
+  SimConfig c = tank_3d();
+  c.free_surface_images = true;
+  Solver s(c);
+  s.evaluate();
+  const double top = 0.475, first = 0.025, middle = 0.225;
+  const double free_surface = vertical_acceleration(s, Vec3(middle, middle, top));        // -0.070
+  const double edge_top = vertical_acceleration(s, Vec3(first, first, top));              // -0.070
+  const double wall_top = vertical_acceleration(s, Vec3(middle, first, top));             // -0.070
+  const double wall_second = vertical_acceleration(s, Vec3(middle, first, top - 0.05));   // +0.137
+  const double corner = vertical_acceleration(s, Vec3(first, first, first));              // -0.004
+  std::printf("with images at single walls: a_z / g: free surface %.3f, edge top %.3f, wall top %.3f, "
+              "second row %.3f, corner %.3f\n", free_surface, edge_top, wall_top, wall_second, corner);
   EXPECT_NEAR(edge_top, free_surface, 0.02);
   EXPECT_NEAR(wall_top, free_surface, 0.02);
   // the second row is blended between the images and T^-1 (omega ~ 0.5): over-pushed
@@ -72,7 +92,6 @@ TEST(WallRenormalisation, TankEdgesAndCornersAreBalanced) {
   EXPECT_GT(wall_second, 0.0);
   EXPECT_LT(wall_second, 0.2);
   EXPECT_LT(std::abs(corner), 0.05);
-  EXPECT_LT(std::abs(edge_mid), 0.02);
   // no push off a single wall at its contact line (the images' normal force; measured 0)
   const Particles& P = s.particles();
   for (std::size_t i = 0; i < P.size(); ++i)
@@ -82,15 +101,13 @@ TEST(WallRenormalisation, TankEdgesAndCornersAreBalanced) {
 }
 
 TEST(WallRenormalisation, OffLeavesEdgesAndCornersUnbalanced) {
-  // pins that the test above measures the correction (measured: edge top -0.482, contact
-  // line -0.305, corner -0.483)
+  // pins that the tests above measure the correction (measured: edge top -0.622, contact
+  // line -0.493, corner -0.483)
   SimConfig c = tank_3d();
   c.wall_renormalisation = false;
   Solver s(c);
   s.evaluate();
-  std::printf("off: edge top %.3f, wall top %.3f, corner %.3f\n", vertical_acceleration(s, Vec3(0.025, 0.025, 0.475)),
-              vertical_acceleration(s, Vec3(0.225, 0.025, 0.475)), vertical_acceleration(s, Vec3(0.025, 0.025, 0.025)));
-  EXPECT_LT(vertical_acceleration(s, Vec3(0.025, 0.025, 0.475)), -0.4);
-  EXPECT_LT(vertical_acceleration(s, Vec3(0.225, 0.025, 0.475)), -0.25);
+  EXPECT_LT(vertical_acceleration(s, Vec3(0.025, 0.025, 0.475)), -0.5);
+  EXPECT_LT(vertical_acceleration(s, Vec3(0.225, 0.025, 0.475)), -0.4);
   EXPECT_LT(vertical_acceleration(s, Vec3(0.025, 0.025, 0.025)), -0.3);
 }

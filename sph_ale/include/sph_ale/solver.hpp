@@ -193,6 +193,7 @@ class Solver {
   std::vector<Vec3> wall_image_normal_force_;  // wall-normal part of the images' force (single walls)
   std::vector<double> image_pressure_, image_weight_;  // its reaction on the elements, per element
   std::vector<double> wall_omega_;  // 1: truncation explained by walls, 0: free surface
+  std::vector<unsigned char> wall_mirrored_;  // 1 where the mirror images set the correction
   std::vector<double> element_weight_;  // N_b = sum_j 2 w_j W~_bj of the last stage
   std::vector<double> element_load_pressure_;  // pressure of each element's fluid load
   FilmPressureStats film_;
