@@ -135,7 +135,8 @@ void Solver::compute_wall_factors() {
     // is disorder, and the images' force, ~p, pushed particles through the bed under a
     // resting body)
     const double surface_layer_pressure = config_.rho0 * config_.gravity.norm() * kernel_.support();
-    const bool single = config_.free_surface_images && nc == 1 && P.p[i] < surface_layer_pressure;
+    const bool single = config_.free_surface_images && nc == 1 && surface_layer_pressure > 0.0 &&
+                        P.p[i] < surface_layer_pressure;  // no gravity, no free-surface layer
     if (omega == 0.0 && !concave && !single) continue;
     Mat3 T;
     if (!wall_response(i, t_pairs, T)) continue;
