@@ -129,14 +129,14 @@ void Solver::compute_wall_factors() {
     for (int a = 0; a < nc && concave; ++a)
       for (int b = 0; b < nc; ++b)
         if (a != b && (planes[a].point - planes[b].point).dot(planes[b].normal) < 0.25 * config_.dx) concave = false;
-    // a free surface alone in the support and no mirror possible: no correction (identity)
-    // a single wall: mirrored only within a support of the free surface, where the pressure
+    // A single wall (numerics.free_surface_images): mirrored only within a support of the free surface, where the pressure
     // is below that of a column one support tall (deeper, a residual of the consistency fit
     // is disorder, and the images' force, ~p, pushed particles through the bed under a
     // resting body)
     const double surface_layer_pressure = config_.rho0 * config_.gravity.norm() * kernel_.support();
     const bool single = config_.free_surface_images && nc == 1 && surface_layer_pressure > 0.0 &&
                         P.p[i] < surface_layer_pressure;  // no gravity, no free-surface layer
+    // a free surface alone in the support and no mirror possible: no correction (identity)
     if (omega == 0.0 && !concave && !single) continue;
     Mat3 T;
     if (!wall_response(i, t_pairs, T)) continue;
@@ -154,7 +154,8 @@ void Solver::compute_wall_factors() {
     // of the consistency fit,
     //   F_raw = -w_i (2 p_i r + T G),   F_m = -w_i (2 p_i gamma_m + T_m G),
     // with P_f the directions in which the images' force is taken (P_f = I at a single
-    // wall, P_f = P_t, along the walls, at edges and corners where the normal part keeps T^-1)
+    // wall, with numerics.free_surface_images only; P_f = P_t, along the walls, at edges and
+    // corners, where the normal part keeps T^-1)
     //   F = C F_raw + 2 w_i p_i P_f (T_m T^-1 r - gamma_m),   C = (P_f T_m + I - P_f) T^-1.
     // At a single wall the images' wall-normal force is a push of the wall: the element
     // loads carry its reaction (compute_element_loads). On the initial lattice of a 3D tank
