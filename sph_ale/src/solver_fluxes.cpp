@@ -228,8 +228,9 @@ void Solver::compute_element_loads() {
   // The reaction of the mirror images' wall-normal force (compute_wall_factors) as a
   // pressure on the particle's elements, shared in proportion to s_b W~_ib:
   //   q_b = sum_i (s_b W~_ib / sum_c s_c W~_ic) (F_img,i . n_b) / s_b
-  image_pressure_.assign(E.size(), 0.0);
-  for (std::size_t i = 0; i < owned(); ++i) {
+  const bool images = config_.free_surface_images;  // the same on every rank
+  if (images) image_pressure_.assign(E.size(), 0.0);
+  for (std::size_t i = 0; i < owned() && images; ++i) {
     const Vec3& f = wall_image_normal_force_[i];
     if (f.squaredNorm() == 0.0) continue;
     double sum = 0.0;
@@ -239,7 +240,6 @@ void Solver::compute_element_loads() {
       image_pressure_[b] += wall_w_[k] / sum * f.dot(E.n[b]);
     }
   }
-  const bool images = config_.free_surface_images;  // the same on every rank
   if (element_reduction_) {
     if (images) image_weight_ = E.pressure_shepard;  // this rank's part: marks the elements it touched
     element_reduction_(E.pressure.data(), E.pressure_shepard.data(), E.size());
@@ -268,7 +268,7 @@ void Solver::compute_element_loads() {
       const double wet = element_wetness(norm);
       load_pressure = E.pressure[b] / (wet * norm + (1.0 - wet));
     }
-    load_pressure += image_pressure_[b];
+    if (images) load_pressure += image_pressure_[b];
     E.force[b] = -E.area[b] * load_pressure * E.n[b];
     element_load_pressure_[b] = load_pressure;
   }

@@ -23,6 +23,13 @@ namespace {
 constexpr double kMaxSingular = 2.0, kMaxGain = 2.0, kMaxConcaveGain = 4.0;
 constexpr int kMaxClusters = 4;  // wall-normal clusters of one particle's elements
 
+// In 2D the z row and column of a moment are those of the identity.
+void restrict_to_plane(Mat3& A) {
+  A.row(2).setZero();
+  A.col(2).setZero();
+  A(2, 2) = 1.0;
+}
+
 }  // namespace
 
 // Discrete consistency of the boundary terms: for a uniform pressure the pair sum
@@ -39,6 +46,12 @@ constexpr int kMaxClusters = 4;  // wall-normal clusters of one particle's eleme
 void Solver::compute_wall_factors() {
   Particles& P = particles_;
   const std::size_t n = owned();
+  // numerics.free_surface_images: a single wall is mirrored only within a support of the
+  // free surface, where the pressure is below that of a column one support tall (deeper, a
+  // residual of the consistency fit is disorder, and the images' force, ~p, pushed
+  // particles through the bed under a resting body); without gravity, nowhere
+  const double surface_layer_pressure =
+      config_.free_surface_images ? config_.rho0 * config_.gravity.norm() * kernel_.support() : 0.0;
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k0 = wall_start_[i], k1 = wall_start_[i + 1];
@@ -129,13 +142,7 @@ void Solver::compute_wall_factors() {
     for (int a = 0; a < nc && concave; ++a)
       for (int b = 0; b < nc; ++b)
         if (a != b && (planes[a].point - planes[b].point).dot(planes[b].normal) < 0.25 * config_.dx) concave = false;
-    // A single wall (numerics.free_surface_images): mirrored only within a support of the free surface, where the pressure
-    // is below that of a column one support tall (deeper, a residual of the consistency fit
-    // is disorder, and the images' force, ~p, pushed particles through the bed under a
-    // resting body)
-    const double surface_layer_pressure = config_.rho0 * config_.gravity.norm() * kernel_.support();
-    const bool single = config_.free_surface_images && nc == 1 && surface_layer_pressure > 0.0 &&
-                        P.p[i] < surface_layer_pressure;  // no gravity, no free-surface layer
+    const bool single = nc == 1 && surface_layer_pressure > 0.0 && P.p[i] < surface_layer_pressure;
     // a free surface alone in the support and no mirror possible: no correction (identity)
     if (omega == 0.0 && !concave && !single) continue;
     Mat3 T;
@@ -259,9 +266,7 @@ void Solver::mirrored_support(std::size_t i, const WallPlane* planes, int count,
   add_images(xi, P.w[i]);
   for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) add_images(P.x[pair_j_[k]], P.w[pair_j_[k]]);
   if (config_.dimension == 2) {
-    moment.row(2).setZero();
-    moment.col(2).setZero();
-    moment(2, 2) = 1.0;
+    restrict_to_plane(moment);
     gamma.z() = 0.0;
   }
 }
@@ -282,11 +287,7 @@ bool Solver::wall_response(std::size_t i, const Mat3& t_pairs, Mat3& T) const {
     const std::size_t b = wall_b_[k];
     T -= 2.0 * elements_.area[b] * wall_w_[k] * elements_.n[b] * (elements_.x[b] - P.x[i]).transpose();
   }
-  if (config_.dimension == 2) {
-    T.row(2).setZero();
-    T.col(2).setZero();
-    T(2, 2) = 1.0;
-  }
+  if (config_.dimension == 2) restrict_to_plane(T);
   const double det = T.determinant();
   return det > 0.05 && det < 20.0;
 }
