@@ -25,6 +25,12 @@ def runs(run_scene, repo_root, tmp_path_factory):
         run_scene(repo_root / "examples/falling_squares/falling_square.toml", d,
                   sets=SETS + [f"body.0.density={rho}"])
         out[rho] = d
+    # the heavy square released at x = 0.4 m instead of 0.25 m: it lands 1.8 dx from the
+    # left wall, after crossing the tank
+    d = tmp_path_factory.mktemp("square2000_x04")
+    run_scene(repo_root / "examples/falling_squares/falling_square.toml", d,
+              sets=SETS + ["body.0.density=2000", "body.0.position=[0.4, 0.6]"])
+    out["2000_x04"] = d
     return out
 
 
@@ -80,3 +86,31 @@ def test_heavy_square_contact_force_balances_submerged_weight(runs):
     b, m = last_second(runs[2000])
     f = np.asarray(b["contact_fy"])[m].mean()
     assert f == pytest.approx((2000 - 1000) * 9.81 * 0.01, rel=0.02)
+
+
+@pytest.mark.xfail(strict=True, reason="landing history: released at x = 0.4 m the square lands "
+                   "1.8 dx from the left wall, tilted 3.6 deg, and is held by the fluid "
+                   "(193.8 N/m over 3.5-4 s, its full weight; contact 3.7 N/m): the disordered "
+                   "fluid beside its lower half stays at 1.2-1.26 x hydrostatic (docs/bodies.md)")
+def test_heavy_square_contact_force_wherever_it_lands(runs):
+    b, m = last_second(runs["2000_x04"])
+    f = np.asarray(b["contact_fy"])[m].mean()
+    assert f == pytest.approx((2000 - 1000) * 9.81 * 0.01, rel=0.02)
+
+
+def test_square_resting_on_the_bed_from_the_start_feels_its_buoyancy(run_scene, repo_root, tmp_path):
+    """The same square held flat on the bed (all degrees of freedom locked) in a fluid at
+    rest from t = 0: its load is the film pressure under it plus the pressure around it.
+    Measured 97.4-97.6 N/m in every half second to 2 s (-0.6 %), the fluid beside it within
+    0.3 % of hydrostatic: without a landing the reading is right (the dropped square's
+    error above is the fluid's state after the landing, not the load model)."""
+    sets = ["numerics.dx=0.02", "numerics.t_end=2.0", "output.progress=false", "output.interval=0.05",
+            "body.0.density=2000", "body.0.position=[0.25, 0.05]", "body.0.angle_deg=0",
+            'body.0.locks=["x", "y", "rz"]']
+    run_scene(repo_root / "examples/falling_squares/falling_square.toml", tmp_path, sets=sets)
+    b = read_body_csv(tmp_path, "square")
+    t = np.asarray(b["t"])
+    for lo in (0.5, 1.0, 1.5):
+        m = (t >= lo) & (t < lo + 0.5)
+        f = np.asarray(b["fluid_fy"])[m].mean()
+        assert f == pytest.approx(1000 * 9.81 * 0.01, rel=0.01), f"{lo}-{lo + 0.5} s: {f:.2f} N/m"
