@@ -2,9 +2,11 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -71,6 +73,10 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
         MPI_COMM_WORLD, dim, DomainDecomposition::regular_grid(MPI_COMM_WORLD, dim, cfg.domain_min, cfg.domain_max),
         solver.kernel().support());
     solver.set_decomposition(decomp.get());
+    // one rank per core by default: without a thread count, the cores are shared among the
+    // ranks (as the LIGGGHTS fix does), not oversubscribed
+    if (cfg.threads == 0 && !std::getenv("OMP_NUM_THREADS"))
+      omp_set_num_threads(std::max(1, omp_get_num_procs() / decomp->size()));
   }
   const bool writer = !decomp || decomp->rank() == 0;
   const int ranks = decomp ? decomp->size() : 1;

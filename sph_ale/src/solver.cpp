@@ -32,6 +32,8 @@ double automatic_c0(const SimConfig& cfg) {
   // collapses: keeps c0 >= 10 u_max (density variations below 1 %) for dam breaks
   return 20.0 * std::sqrt(g * H);
 }
+
+constexpr double kMinParallelPairs = 8000.0;  // particle pairs per stage (update_derived)
 }  // namespace
 
 Solver::Solver(const SimConfig& config)
@@ -103,8 +105,12 @@ Particles Solver::gathered_particles() const {
 void Solver::update_derived() {
   Particles& P = particles_;
   const std::size_t n = P.size();
-  // below a few thousand particles thread start-up and barriers cost more than they save
-  parallel_ = n >= 3000;
+  // Threads from about 8000 particle pairs per stage on (300 particles in 2D, 70 in 3D at
+  // h/dx = 1.5); below that thread start-up and barriers cost more than they save.
+  // Measured on the 2-core machine, 2 threads against 1 (same outputs to the last digit):
+  // 2D tank 100 particles x0.87, 225 x0.98, 400 x1.34; dam break 1250 x1.57; 3D tank
+  // 1000 x1.71, 2197 x1.85.
+  parallel_ = static_cast<double>(n) * lattice_neighbours_ >= kMinParallelPairs;
 #pragma omp parallel for schedule(static) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     P.rho[i] = P.m[i] / P.w[i];
