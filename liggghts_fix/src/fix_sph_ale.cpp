@@ -22,6 +22,7 @@
 #include "modify.h"
 #include "neighbor.h"
 #include "scene.hpp"
+#include "sph_ale/thread_count.hpp"
 #include "sph_ale/wall_geometry.hpp"
 #include "tri_mesh.h"
 #include "update.h"
@@ -174,8 +175,7 @@ sph_ale::SimConfig FixSphAle::fluid_config() {
   // LIGGGHTS (as LAMMPS) sets the OpenMP threads to 1 unless OMP_NUM_THREADS is set; the
   // fluid then uses every core of this (single-rank) run unless numerics.threads says
   // (under mpirun: the cores shared among the ranks, as if all ran on this machine)
-  if (cfg.threads == 0 && !std::getenv("OMP_NUM_THREADS"))
-    cfg.threads = std::max(1, omp_get_num_procs() / comm->nprocs);
+  cfg.threads = sph_ale::threads_per_rank(cfg.threads, comm->nprocs);
   cfg.out_dir = settings_.out_dir;
   cfg.progress = false;
   return cfg;

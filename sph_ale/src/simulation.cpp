@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -14,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sph_ale/domain_decomposition.hpp"
+#include "sph_ale/thread_count.hpp"
 #include "sph_ale/solver.hpp"
 #include "sph_ale/vtk_output.hpp"
 
@@ -73,10 +73,8 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
         MPI_COMM_WORLD, dim, DomainDecomposition::regular_grid(MPI_COMM_WORLD, dim, cfg.domain_min, cfg.domain_max),
         solver.kernel().support());
     solver.set_decomposition(decomp.get());
-    // one rank per core by default: without a thread count, the cores are shared among the
-    // ranks (as the LIGGGHTS fix does), not oversubscribed
-    if (cfg.threads == 0 && !std::getenv("OMP_NUM_THREADS"))
-      omp_set_num_threads(std::max(1, omp_get_num_procs() / decomp->size()));
+    // without a thread count the cores are shared among the ranks (thread_count.hpp)
+    if (const int threads = threads_per_rank(cfg.threads, decomp->size()); threads > 0) omp_set_num_threads(threads);
   }
   const bool writer = !decomp || decomp->rank() == 0;
   const int ranks = decomp ? decomp->size() : 1;

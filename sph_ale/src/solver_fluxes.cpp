@@ -229,15 +229,17 @@ void Solver::compute_element_loads() {
   // pressure on the particle's elements, shared in proportion to s_b W~_ib:
   //   q_b = sum_i (s_b W~_ib / sum_c s_c W~_ic) (F_img,i . n_b) / s_b
   const bool images = config_.free_surface_images;  // the same on every rank
-  if (images) image_pressure_.assign(E.size(), 0.0);
-  for (std::size_t i = 0; i < owned() && images; ++i) {
-    const Vec3& f = wall_image_normal_force_[i];
-    if (f.squaredNorm() == 0.0) continue;
-    double sum = 0.0;
-    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) sum += E.area[wall_b_[k]] * wall_w_[k];
-    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
-      const std::size_t b = wall_b_[k];
-      image_pressure_[b] += wall_w_[k] / sum * f.dot(E.n[b]);
+  if (images) {
+    image_pressure_.assign(E.size(), 0.0);
+    for (std::size_t i = 0; i < owned(); ++i) {
+      const Vec3& f = wall_image_normal_force_[i];
+      if (f.squaredNorm() == 0.0) continue;
+      double sum = 0.0;
+      for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) sum += E.area[wall_b_[k]] * wall_w_[k];
+      for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
+        const std::size_t b = wall_b_[k];
+        image_pressure_[b] += wall_w_[k] / sum * f.dot(E.n[b]);
+      }
     }
   }
   if (element_reduction_) {
