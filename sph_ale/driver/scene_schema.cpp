@@ -156,6 +156,12 @@ const std::vector<KeySpec>& keys() {
                       "row that sit farther than dx/2 from a wall move towards it at up to kappa c0 "
                       "(ALE transport velocity); 0 = off", .min = 0.0,
        .set = [](Target& t, const Value& v) { t.cfg.wall_gap_closure = v.number; }},
+      {.path = "numerics.particle_shifting", .type = T::Number, .default_text = "0",
+       .description = "coefficient A of the particle shifting after each step, dr = -A h^2 grad C "
+                      "(kernel-sum gradient, walls included), at most 0.05 h per step, none within a "
+                      "kernel support of the free surface; mass and momentum unchanged; 0 = off "
+                      "(docs/bodies.md: what it changes)", .min = 0.0,
+       .set = [](Target& t, const Value& v) { t.cfg.particle_shifting = v.number; }},
       {.path = "numerics.wall_min_pressure", .type = T::Number, .default_text = "-1e30", .unit = "Pa",
        .description = "lower bound of the wall pressure P* (walls do not pull below it); "
                       "-1e30 = off",

@@ -181,14 +181,27 @@ void DomainDecomposition::exchange_halo(Particles& P, std::size_t n_owned) {
 }
 
 void DomainDecomposition::exchange_halo_transport(Particles& P, std::size_t n_owned) {
+  exchange_halo_vectors(P.u0, n_owned);
+}
+
+void DomainDecomposition::exchange_halo_vectors(std::vector<Vec3>& values, std::size_t n_owned) {
   std::size_t next = n_owned;
   exchange<3>(halo_send_,
               [&](std::size_t i, double* b) {
-                for (int d = 0; d < 3; ++d) b[d] = P.u0[i][d];
+                for (int d = 0; d < 3; ++d) b[d] = values[i][d];
               },
               [&](std::size_t k, std::size_t count, const double* b) {
-                if (count != halo_recv_count_[k]) throw std::logic_error("halo transport: count mismatch");
-                for (std::size_t j = 0; j < count; ++j, ++next) P.u0[next] = Vec3(b[3 * j], b[3 * j + 1], b[3 * j + 2]);
+                if (count != halo_recv_count_[k]) throw std::logic_error("halo vectors: count mismatch");
+                for (std::size_t j = 0; j < count; ++j, ++next) values[next] = Vec3(b[3 * j], b[3 * j + 1], b[3 * j + 2]);
+              });
+}
+
+void DomainDecomposition::exchange_halo_scalars(std::vector<double>& values, std::size_t n_owned) {
+  std::size_t next = n_owned;
+  exchange<1>(halo_send_, [&](std::size_t i, double* b) { b[0] = values[i]; },
+              [&](std::size_t k, std::size_t count, const double* b) {
+                if (count != halo_recv_count_[k]) throw std::logic_error("halo scalars: count mismatch");
+                for (std::size_t j = 0; j < count; ++j, ++next) values[next] = b[j];
               });
 }
 

@@ -327,6 +327,7 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
   for (std::size_t b = 0; b < elements_.size(); ++b)
     elements_.x[b] = element_x0_[b] + dt * elements_.u[b];
   if (motion) motion->end_step(time_ + dt, dt, elements_);
+  shift_particles();
   penetrations_ += enforce_impermeability();
   time_ += dt;
   ++steps_;

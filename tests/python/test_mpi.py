@@ -84,6 +84,24 @@ def test_rank0_writes_every_particle(runs):
     assert np.max(np.abs(a - b)) < 1e-6
 
 
+def test_particle_shifting_matches_on_two_ranks(sph_ale_exe, repo_root, tmp_path):
+    """numerics.particle_shifting (off by default) uses the halo's grad C, shifts and
+    end-of-step volumes from their owners: the dam break with it on 2 ranks follows the
+    1-rank run to round-off as without it (measured: equal to the 10 digits written)."""
+    out = {}
+    for ranks in (1, 2):
+        out[ranks] = tmp_path / f"np{ranks}"
+        out[ranks].mkdir()
+        cp = run(sph_ale_exe, repo_root, out[ranks], ranks, extra=["numerics.particle_shifting=0.1", "output.vtk=false"])
+        assert cp.returncode == 0, cp.stdout + cp.stderr
+    a = outputs.read_fluid_csv(out[1])
+    b = outputs.read_fluid_csv(out[2])
+    assert len(a["t"]) == len(b["t"]) >= 9
+    for col in ("kinetic_energy", "momentum_x", "momentum_y", "front_x"):
+        scale = np.max(np.abs(a[col]))
+        assert np.max(np.abs(b[col] - a[col])) <= 1e-6 * scale, col
+
+
 def test_a_body_on_the_cut_moves_the_same_on_two_ranks(sph_ale_exe, repo_root, tmp_path):
     """Bodies are replicated on every rank (the element pressures are summed over the
     ranks): the falling disk of examples/liggghts_falling_disk, released on the cut

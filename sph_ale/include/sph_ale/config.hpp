@@ -77,6 +77,11 @@ struct SimConfig {
   // a wall move towards it at up to kappa c0 (ALE transport velocity). kappa; 0 = off
   // (the Lagrangian scheme).
   double wall_gap_closure = 0.0;
+  // Particle shifting after each step (solver_particle_shifting.cpp): dr = -A h^2 grad C,
+  // at most 0.05 h per step, none within a support of the free surface; mass and momentum
+  // unchanged. A; 0 = off (the default: a 2D tank at rest drifts to 8e-3 m/s over 60 s with
+  // A = 0.03; docs/bodies.md).
+  double particle_shifting = 0.0;
   // Lower bound of the partial-Riemann wall pressure P*: a wall pushes but does not pull
   // fluid below this (gauge) pressure. Off by default: a floor at 0 Pa changed the wedge
   // force by 2 % only and made the dam break at cfl = 3 blow up (tests/python/test_stability.py).

@@ -55,6 +55,10 @@ class DomainDecomposition {
   void exchange_halo(Particles& P, std::size_t n_owned);
   // Transport velocities u0 of the halo particles from their owners (when they differ from u).
   void exchange_halo_transport(Particles& P, std::size_t n_owned);
+  // Any per-particle vector (values[0, n_owned) owned, the halo after them, in the order of
+  // the last exchange_halo): the halo's entries from their owners.
+  void exchange_halo_vectors(std::vector<Vec3>& values, std::size_t n_owned);
+  void exchange_halo_scalars(std::vector<double>& values, std::size_t n_owned);
   // Fills the halo's MUSCL gradients and spreads from their owners (same order as the
   // last exchange_halo).
   void exchange_halo_gradients(Particles& P, std::vector<double>& p_spread,

@@ -145,6 +145,7 @@ class Solver {
   PrimitiveState wall_side_state(std::size_t i, const Vec3& at) const;
   void compute_wall_factors();
   void apply_wall_gap_closure();
+  void shift_particles();
   std::size_t enforce_impermeability();
   // T_i, the response of i's pressure force to a linear pressure; false where det T_i is
   // too far from 1 to invert
@@ -194,6 +195,9 @@ class Solver {
   std::vector<double> image_pressure_, image_weight_;  // its reaction on the elements, per element
   std::vector<double> wall_omega_;  // 1: truncation explained by walls, 0: free surface
   std::vector<unsigned char> wall_mirrored_;  // 1 where the mirror images set the correction
+  std::vector<Vec3> shift_grad_c_, shift_dr_;  // particle shifting: grad C and the shift
+  std::vector<double> shift_volume_;  // particle shifting: volume at the new position
+  std::vector<unsigned char> shift_surface_;  // particle shifting: 1 at the free surface
   std::vector<double> element_weight_;  // N_b = sum_j 2 w_j W~_bj of the last stage
   std::vector<double> element_load_pressure_;  // pressure of each element's fluid load
   FilmPressureStats film_;
