@@ -141,7 +141,7 @@ const std::vector<KeySpec>& keys() {
        .description = "near walls, renormalise the pressure force so linear pressure fields "
                       "balance exactly (not exactly momentum-conservative near walls)",
        .set = [](Target& t, const Value& v) { t.cfg.wall_renormalisation = v.boolean; }},
-      {.path = "numerics.free_surface_images", .type = T::Boolean, .default_text = "false",
+      {.path = "numerics.free_surface_images", .type = T::Boolean, .default_text = "true",
        .description = "with the renormalisation: mirror images of the neighbours also at single "
                       "flat static walls within a kernel support of the free surface (tanks at "
                       "rest; see docs/validation.md for what it changes)",

@@ -249,7 +249,7 @@ XFAIL = {}
 
 def _params():
     for case_id, text, files, needles in BAD_BODY:
-        marks = ([pytest.mark.xfail(strict=True, reason=XFAIL[case_id])]
+        marks = ([pytest.mark.xfail(strict=True, raises=AssertionError, reason=XFAIL[case_id])]
                  if case_id in XFAIL else [])
         yield pytest.param(text, files, needles, id=case_id, marks=marks)
 

@@ -103,7 +103,7 @@ def test_plate_force_equals_weight_at_rest(collapse_run):
     assert p["rel_dev"] < 0.01, p
 
 
-@pytest.mark.xfail(strict=True, reason=(
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "measured r_inf = 10.00 m on both sides ((r_inf - r0)/r0 = 7.0; band 2.4-3.6, i.e. "
     "4.25-5.75 m; paper 4.3 m): about 250 disks roll out as a monolayer that stays in "
     "contact with the pile up to the side walls at +-10 m (flat bed, no rolling "
@@ -118,7 +118,7 @@ def test_runout_in_scaling_law_band(collapse_run):
         assert lo <= x <= hi, f"{side} = {d[side]:.3f} m, (r - r0)/r0 = {x:.3f}"
 
 
-@pytest.mark.xfail(strict=True, reason=(
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "measured h_inf = 0.734 m (h_inf/r0 = 0.587; band 1.26-1.32, i.e. 1.575-1.65 m; "
     "paper 0.93 m; other seeds 0.78-0.85 m): the disks spread far (see the run-out)"))
 def test_height_in_scaling_law_band(collapse_run):

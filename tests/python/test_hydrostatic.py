@@ -24,7 +24,7 @@ def _run(run_scene, repo_root, tmp_path, scene, t_end, check=True, extra=()):
 
 def test_hydrostatic_2d_wall_forces(run_scene, repo_root, tmp_path):
     """Bottom force within 1 % of the fluid weight after 5 s; side forces cancel; mass exact.
-    Measured: +0.2 %."""
+    Measured: +0.12 % (+0.71 % without numerics.free_surface_images)."""
     _, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_2d/hydrostatic.toml", 5.0)
     assert summary["status"] == "completed"
     m = summary["metrics"]
@@ -34,10 +34,10 @@ def test_hydrostatic_2d_wall_forces(run_scene, repo_root, tmp_path):
     assert f_bottom == pytest.approx(-mass * G, rel=0.01), f"bottom force {f_bottom} vs {-mass * G}"
     assert abs(m["walls"]["sides"]["force_N"][0]) < 1e-6 * mass * G
     assert abs(m["mass_relative_change"]) < 1e-12
-    # bottom pressure at the centre (a sensor on the wall): measured +0.5 %
+    # bottom pressure at the centre (a sensor on the wall): measured +0.21 %
     p = m["probes"]["bottom_centre"]["pressure_final_Pa"]
     assert p == pytest.approx(RHO0 * G * 1.0, rel=0.01), f"bottom pressure {p}"
-    # spurious speed: measured 1.8e-3 m/s
+    # spurious speed: measured 2.92e-3 m/s (1.75e-3 without numerics.free_surface_images)
     assert m["max_speed_m_s"] < 1e-3 * math.sqrt(G * 1.0)
 
 
@@ -46,7 +46,9 @@ def _long_run(run_scene, repo_root, out):
             "output.interval=1.0", "output.progress=false"]
     _, summary = run_scene(repo_root / "examples/hydrostatic_2d/hydrostatic.toml", out, sets=sets)
     f = read_fluid_csv(out)
-    return summary, (np.asarray(f[k]) for k in ("t", "max_speed", "kinetic_energy"))
+    # a tuple, not a generator: two tests unpack it (a generator left the second one
+    # an empty iterator, so its strict xfail failed on the unpacking, not on the physics)
+    return summary, tuple(np.asarray(f[k]) for k in ("t", "max_speed", "kinetic_energy"))
 
 
 @pytest.fixture(scope="module")
@@ -62,10 +64,10 @@ def test_hydrostatic_2d_long_run_stays_at_rest(long_run):
     assert ke.max() < 1e-5 * 98.0 * 1000  # far below M g x 1 cm
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "measured: after 5 s the spurious speed stays at 1.1-2.3e-3 m/s but bursts to 3.0-3.5e-3 "
-    "at 38-39 s and 59-60 s, above 1e-3 sqrt(g H) = 3.1e-3 m/s (2D, dx = 0.05)"))
 def test_hydrostatic_2d_long_run_spurious_speed(long_run):
+    """60 s, after 5 s: below 1e-3 sqrt(g H) = 3.13e-3 m/s. Measured 2.92e-3 at 5 s (the end
+    of the start-up), 3.2-4.6e-4 m/s from 20 s to 60 s, with numerics.free_surface_images (the
+    default since 2026-12-17); without it, bursts to 3.20e-3 m/s at 51-54 s."""
     _, (t, speed, _ke) = long_run
     assert speed[t >= 5.0].max() < 1e-3 * math.sqrt(G * 1.0)
 
@@ -89,18 +91,19 @@ def run_3d(run_scene, repo_root, tmp_path_factory):
 
 def test_hydrostatic_3d_five_seconds_loads(run_3d):
     """3D, dx = 0.05 m (10 particles per side), t = 5 s: bottom force within 1 % of M g,
-    bottom-centre pressure within 1 % of rho g H. Measured +0.58 % and +0.95 % (before the
-    mirror images at the tank's edges, 2026-12-17: +3.6 % and -3.6 %, the edge columns sank)."""
+    bottom-centre pressure within 1 % of rho g H. Measured -0.51 % and -0.24 % (+0.58 % and
+    +0.95 % without numerics.free_surface_images; before the mirror images at the tank's
+    edges: +3.6 % and -3.6 %, the edge columns sank)."""
     summary, mass = run_3d
     m = summary["metrics"]
     assert m["walls"]["bottom"]["force_N"][2] == pytest.approx(-mass * G, rel=0.01)
     assert m["probes"]["bottom_centre"]["pressure_final_Pa"] == pytest.approx(RHO0 * G * 0.5, rel=0.01)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "measured, 3D, dx = 0.05 m (10 particles per side), t = 5 s: spurious speed 5.9e-3 m/s "
-    "against 2.2e-3 (2.4e-2 before the mirror images at the tank's edges)"))
 def test_hydrostatic_3d_five_seconds_speed(run_3d):
+    """3D, dx = 0.05 m, 5 s: below 1e-3 sqrt(g H) = 2.2e-3 m/s. Measured 2.12e-3 (a thin
+    margin: 2.3-2.4e-3 at 6-8 s) with numerics.free_surface_images, the default since
+    2026-12-17; 5.9e-3 without it (the contact-line particles at single walls creep)."""
     summary, _ = run_3d
     assert summary["metrics"]["max_speed_m_s"] < 1e-3 * math.sqrt(G * 0.5)
 
@@ -114,24 +117,10 @@ def test_hydrostatic_3d_stays_in_the_tank(run_3d):
     assert abs(summary["metrics"]["mass_relative_change"]) < 1e-12
 
 
-# numerics.free_surface_images (off by default): mirror images also at single walls near the
-# free surface, the MUSCL slope kept there. The tanks at rest meet every 5 s target with it;
-# docs/validation.md says why it is not the default (a heavy body landing on the bed).
-IMAGES = ("numerics.free_surface_images=true",)
-
-
-@pytest.mark.parametrize("scene, depth, axis", [
-    ("examples/hydrostatic_2d/hydrostatic.toml", 1.0, 1),
-    ("examples/hydrostatic_3d/hydrostatic.toml", 0.5, 2),
-])
-def test_free_surface_images_keep_tanks_at_rest(run_scene, repo_root, tmp_path, scene, depth, axis):
-    """5 s, dx = 0.05 m: bottom force and centre pressure within 1 %, spurious speed below
-    1e-3 sqrt(g H). Measured: 2D +0.12 % / +0.21 % / 2.92e-3 m/s (target 3.13e-3; 60 s: no
-    bursts, 3.3-4.7e-4 m/s from 20 s); 3D -0.51 % / -0.24 % / 2.12e-3 m/s (target 2.2e-3;
-    2.3-2.4e-3 at 6-8 s: a thin margin; 5.9e-3 without the key)."""
-    _, summary = _run(run_scene, repo_root, tmp_path, scene, 5.0, extra=IMAGES)
-    m = summary["metrics"]
-    mass = float(np.asarray(read_fluid_csv(tmp_path)["mass"])[-1])
-    assert m["walls"]["bottom"]["force_N"][axis] == pytest.approx(-mass * G, rel=0.01)
-    assert m["probes"]["bottom_centre"]["pressure_final_Pa"] == pytest.approx(RHO0 * G * depth, rel=0.01)
-    assert m["max_speed_m_s"] < 1e-3 * math.sqrt(G * depth)
+def test_free_surface_images_off_leaves_the_3d_contact_lines_creeping(run_scene, repo_root, tmp_path):
+    """Pins what the default numerics.free_surface_images does: without it the 3D tank's
+    contact-line particles at single walls creep along them (5.9e-3 m/s at 5 s, above the
+    2.2e-3 target); 2 s suffice to see it (measured 7.5e-3 m/s)."""
+    _, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_3d/hydrostatic.toml", 2.0,
+                      extra=("numerics.free_surface_images=false",))
+    assert summary["metrics"]["max_speed_m_s"] > 1e-3 * math.sqrt(G * 0.5)

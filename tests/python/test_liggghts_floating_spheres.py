@@ -17,8 +17,8 @@ below the free surface, measured far from the sphere, displaces the sphere's mas
 sinking one rests on the mesh bottom with the contact force (rho_s - rho_w) g V within
 2 %. At d = 4 dx both are missed (strict xfails below, with the measured numbers): the
 fluid keeps a gap from moving bodies (docs/bodies.md; the scene's wall gap closure narrows
-it: drafts -11.4 / -5.5 % at 4 dx since the mirror images at the tank's edges, -21 / -13 %
-before them, -35 / -23 % without the closure; -8.4 / -1.7 % at 6 dx, not re-run), so the
+it: drafts -8.8 / -6.3 % at 4 dx with the free-surface images (-11.4 / -5.5 % without), -21 / -13 %
+before the mirror images at the tank's edges, -35 / -23 % without the closure; -8.4 / -1.7 % at 6 dx, not re-run), so the
 spheres float high, and no fluid stays under the resting sphere near its contact point: the film
 pressure (sph_ale/film_pressure.hpp) puts the pressure of the fluid around it there, which
 at d = 4 dx over-reads the buoyancy (the sphere acts larger than it is). What is asserted is what holds at this resolution:
@@ -139,24 +139,27 @@ def test_resting_sphere_force_balance(runs):
     assert r["contact_fz"] + r["fluid_fz"] == pytest.approx(r["weight"], rel=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason="d = 4 dx: floats high, draft 0.089 m vs Archimedes 0.100 m (-11.4 %; -21 % "
-                                       "before the mirror images at the tank's edges, -35 % without the wall gap "
-                                       "closure; -8.4 % at d = 6 dx)")
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+    "d = 4 dx: floats high, draft 0.091 m vs Archimedes 0.100 m (-8.8 %; -11.4 % without "
+    "numerics.free_surface_images, the default since 2026-12-17; -21 % before the mirror "
+    "images at the tank's edges, -35 % without the wall gap closure; +2.9 % at d = 6 dx)"))
 def test_draft_500_within_2_percent(runs):
     assert runs[500]["draft"]["draft"] == pytest.approx(runs[500]["draft"]["archimedes"], rel=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason="d = 4 dx: floats high, draft 0.156 m vs Archimedes 0.165 m (-5.5 %; -13 % "
-                                       "before the mirror images at the tank's edges, -23 % without the wall gap "
-                                       "closure; -1.7 % at d = 6 dx)")
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+    "d = 4 dx: floats high, draft 0.155 m vs Archimedes 0.165 m (-6.3 %; -5.5 % without "
+    "numerics.free_surface_images, the default since 2026-12-17; -23 % without the wall gap "
+    "closure; +1.9 % at d = 6 dx)"))
 def test_draft_920_within_2_percent(runs):
     assert runs[920]["draft"]["draft"] == pytest.approx(runs[920]["draft"]["archimedes"], rel=0.02)
 
 
-@pytest.mark.xfail(strict=True, reason="d = 4 dx: contact force 29.7 N vs submerged weight 41.1 N (-27.7 %; -21 % "
-                                       "before the mirror images at the tank's edges) with the film pressure under "
-                                       "the sphere (+33 % without): the fluid force 53.5 N over-reads the buoyancy "
-                                       "by 30 %, the pressure around the sphere 1.17-1.25 x hydrostatic")
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+    "d = 4 dx: contact force 30.1 N vs submerged weight 41.1 N (-26.7 %; -27.7 % without "
+    "numerics.free_surface_images, the default since 2026-12-17) with the film pressure under "
+    "the sphere (+33 % without it): the fluid force 52.3 N over-reads the buoyancy, the "
+    "pressure around the sphere 1.17-1.25 x hydrostatic"))
 def test_contact_force_balances_submerged_weight_within_2_percent(runs):
     r = runs[2000]
     assert r["contact_fz"] == pytest.approx(r["submerged_weight"], rel=0.02)

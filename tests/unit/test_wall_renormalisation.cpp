@@ -5,9 +5,9 @@
 // usual truncation of the free surface). Before the mirror images, the top particle of a
 // vertical edge started at -0.62 g (the edge columns sank all run) and the corner particle
 // at the bottom at -0.48 g (its correction was refused: T's smallest singular value is
-// 0.35). With images at the edges (the default) the edge top starts at -0.32 g and the
+// 0.35). With images at the edges only the edge top starts at -0.32 g and the
 // contact line of a single wall at -0.49 g (those particles creep along the walls at
-// 7e-3 m/s); numerics.free_surface_images adds images at single walls near the free
+// 7e-3 m/s); numerics.free_surface_images (the default since 2026-12-17) adds images at single walls near the free
 // surface and keeps the MUSCL slope of every mirrored particle (det M ~ 0.08 there, below
 // the free-surface bound 0.1): then every particle at a wall starts as the free surface
 // away from walls does.
@@ -55,7 +55,9 @@ double vertical_acceleration(const Solver& s, const Vec3& x) {
 }  // namespace
 
 TEST(WallRenormalisation, TankEdgesAndCornersAreBalanced) {
-  Solver s(tank_3d());
+  SimConfig c = tank_3d();
+  c.free_surface_images = false;  // the images at the edges and corners only (the default's below)
+  Solver s(c);
   s.evaluate();
   const double top = 0.475, first = 0.025, middle = 0.225;
   // instantaneous values on the initial lattice (measured; before 2026-12-17 in brackets)
@@ -73,7 +75,7 @@ TEST(WallRenormalisation, TankEdgesAndCornersAreBalanced) {
 
 TEST(WallRenormalisation, FreeSurfaceImagesBalanceTheContactLines) {
   SimConfig c = tank_3d();
-  c.free_surface_images = true;
+  c.free_surface_images = true;  // the default since 2026-12-17
   Solver s(c);
   s.evaluate();
   const double top = 0.475, first = 0.025, middle = 0.225;

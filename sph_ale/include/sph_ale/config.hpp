@@ -69,9 +69,10 @@ struct SimConfig {
   // Mirror images also at single flat static walls within a support of the free surface
   // (pressure below rho0 |g| 2h), with the MUSCL slope kept at every mirrored particle and
   // the images' wall-normal force returned to the loads (solver_wall_renormalisation.cpp).
-  // A tank at rest stays at rest to 2e-3 m/s in 3D (5.9e-3 without); off by default: a
-  // heavy body landing on the bed then tilts onto a corner (docs/validation.md).
-  bool free_surface_images = false;
+  // On by default since 2026-12-17: a tank at rest stays at rest to 2.1e-3 m/s in 3D
+  // (5.9e-3 without) and 2D runs 60 s without bursts; off, a fixed submerged sphere reads
+  // its buoyancy within 0.2 % instead of -1.8 % (docs/validation.md, item 5).
+  bool free_surface_images = true;
   bool film_pressure = true;  // pressure in unresolved films between solids (film_pressure.hpp)
   // Wall gap closure (wall_gap_closure.hpp): first-row particles farther than dx/2 from
   // a wall move towards it at up to kappa c0 (ALE transport velocity). kappa; 0 = off
