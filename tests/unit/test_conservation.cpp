@@ -127,7 +127,8 @@ TEST(ClosedBoxConservation, FluidMomentumChangeEqualsWallImpulse) {
 // walls is T_i^-1 times the conservative flux and the wall loads use the local pressure,
 // so the exchange with the walls is no longer exact. This characterises the gap on a
 // violent case (random velocities of 0.3 m/s against the walls, 40 steps): measured
-// 7.4 % (2D) and 6.1 % (3D) of the fluid momentum change (8.0 / 11.3 % before the mirror
+// 7.4 % (2D) and 7.2 % (3D) of the fluid momentum change (3D 6.1 % without
+// numerics.free_surface_images, the default since 2026-12-17; 8.0 / 11.3 % before the mirror
 // images at the walls' edges, docs/validation.md). The bound, 15 %, is a
 // regression guard; the hydrostatic tests check that the loads are right at rest, and
 // numerics.wall_renormalisation = false restores the exact exchange (test above).
