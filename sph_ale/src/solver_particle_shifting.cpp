@@ -33,7 +33,7 @@ void Solver::shift_particles() {
   Particles& P = particles_;
   const std::size_t n = owned();
   const double coefficient = config_.particle_shifting;
-  if (coefficient <= 0.0 || n == 0) return;
+  if (coefficient <= 0.0) return;  // the same on every rank (the halo exchanges below are collective)
   const double h = kernel_.h();
   const double max_shift = 0.05 * h;
   shift_grad_c_.resize(P.size());
