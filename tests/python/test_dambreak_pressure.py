@@ -43,8 +43,10 @@ def test_first_impact_arrives_on_time(buchner):
     assert s_on is not None and abs(s_on - e_on) < 0.12, (s_on, e_on)  # measured +0.07
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="measured first-impact peak 0.12 rho g H vs 0.69 at dx = 0.02 m (0.31 before the "
-                                       "mirror images and the x4 bound at the tank's corners, 2026-12-17)")
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+    "measured first-impact peak 0.19 rho g H vs 0.69 at dx = 0.02 m with numerics.free_surface_images "
+    "(the default since 2026-12-17; 0.12 without it, 0.31 before the mirror images and the x4 bound "
+    "at the tank's corners)"))
 def test_first_impact_peak(buchner):
     _, (_, _, s_pk), (_, _, e_pk) = buchner
     assert s_pk == pytest.approx(e_pk, rel=0.2)
