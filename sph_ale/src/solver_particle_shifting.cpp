@@ -61,7 +61,7 @@ void Solver::shift_particles() {
   if (decomp_) decomp_->exchange_halo_vectors(shift_grad_c_, n);
   for (std::size_t i = 0; i < P.size(); ++i)
     shift_surface_[i] = shift_grad_c_[i].norm() * h > kSurfaceGradient ? 1 : 0;
-  // pass 2: the shift, then the move with the Taylor step of the pressure
+  // pass 2: the shift (the move and the new volumes in pass 3 and after)
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     // none within a support of the free surface (there grad C is the surface's)
