@@ -2,15 +2,15 @@
 
 ``examples/granular_collapse/in.collapse`` is run once (module fixture) with the project's
 LIGGGHTS launcher (fixture ``liggghts_exe``; ``LIGGGHTS_EXE=/usr/bin/liggghts`` for the stock
-one) into a temporary directory, 12 s of simulated time after the release (about 51 000
-steps of t_c/50; a few seconds of wall time on one core).
+one) into a temporary directory, 24 s of simulated time after the release (about 101 000
+steps of t_c/50; about 20 s of wall time on one core).
 
 Set-up: 32 x 32 disks of 2.83 kg per metre depth in a column 2.5 m wide and 2.5 m high
 (half-width r0 = L0 = 1.25 m, a = h0/r0 = 2), full column released on both sides from rest
-at t = 0 (no gate), on a flat frictional bed; k_n = 1e5 N/m, e = 0.8, mu = tan 20 deg,
-dt = t_c/50. Disk diameters in [0.98, 1] x the lattice pitch and an in-cell position
-jitter, with fixed seeds. Far frictionless side walls at x = +-10 m keep rolling disks
-in the box.
+at t = 0 (no gate), on a rough bed (a row of fixed disks of the lattice pitch, touching,
+their tops at y = 0); k_n = 1e5 N/m, e = 0.8, mu = tan 20 deg, dt = t_c/50. Disk diameters
+in [0.98, 1] x the lattice pitch and an in-cell position jitter, with fixed seeds. Far
+frictionless side walls at x = +-10 m keep disks that roll away in the box.
 
 What is asserted
 - set-up: 1024 disks of 2.83 kg, dt = t_c/50 with t_c = sqrt((pi^2 + ln^2 e) m_eff/k_n),
@@ -18,9 +18,9 @@ What is asserted
 - rest: the kinetic energy (translation + rotation, all disks and the pile alone) at the
   end is below 0.5 M (1 mm/s)^2 = 1.45e-3 J per metre depth (M = 2898 kg/m: an rms disk
   speed of 1 mm/s), and stays below it from some time before the end;
-- plate force: the vertical load of the disks on the bed (sum of the per-disk bed forces,
-  ``fix wall/gran ... store_force yes``) stays within 1 % of the weight sum(m) g on every
-  output row of the last second;
+- plate force: the vertical load of the disks on the bed (the force of the disks on the
+  fixed bed grains) stays within 1 % of the weight sum(m) g on every output row of the last
+  second;
 - run-out and height against the quasi-2D deposit laws of
   ``data/reference/granular_collapse_scaling_laws.csv`` evaluated at a = 2
   (``sph_post.collapse.scaling_law_band``: per reference the branch whose a-range holds a,
@@ -32,11 +32,11 @@ What is asserted
   r_inf: distance from the centre line to the outer edge of the farthest disk of the pile
   (the largest set of disks connected by disk-disk contacts, centre distance < (r_i + r_j)
   (1 + 1e-3); isolated disks and small clusters are left out); h_inf: top of the highest
-  pile disk that the centre line crosses. Both are measured on the last snapshot (t = 12 s).
-  Both fall outside their bands (strict xfails with the measured values; see
-  examples/granular_collapse/README.md): with a flat bed and no rolling resistance about
-  250 disks roll out as a monolayer that stays in contact with the pile up to the side
-  walls, and the deposit is lower than the laws (and the paper's 0.93 m).
+  pile disk that the centre line crosses. Both are measured on the last snapshot (t = 24 s).
+  Both miss their bands on this seed (strict xfails with the measured values; see
+  examples/granular_collapse/README.md): the run-out on the left side only (5.90 m; the
+  right 5.35 m and the mean 5.63 m lie in the band), the height for every seed tried
+  (0.975-1.19 m, between the paper's 0.93 m and the quasi-2D laws' 1.575-1.65 m).
 """
 import math
 import time
@@ -46,7 +46,7 @@ import pytest
 
 from sph_post import collapse
 
-T_END = 12.0
+T_END = 24.0
 
 
 @pytest.fixture(scope="module")
@@ -78,6 +78,7 @@ def test_setup(collapse_run):
     assert st["etapp"] == pytest.approx(eta, rel=1e-9)
     assert st["mu"] == pytest.approx(math.tan(math.radians(20.0)), rel=1e-9)
     assert collapse_run["aspect_ratio"] == pytest.approx(2.0)
+    assert st["rough"] == 1.0  # the default bed: fixed grains
     # the column as created: 2.5 m wide, 2.5 m high, centred on x = 0
     assert np.max(snap["x"] + snap["radius"]) <= 1.25 + 1e-9
     assert np.min(snap["x"] - snap["radius"]) >= -1.25 - 1e-9
@@ -104,10 +105,10 @@ def test_plate_force_equals_weight_at_rest(collapse_run):
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "measured r_inf = 10.00 m on both sides ((r_inf - r0)/r0 = 7.0; band 2.4-3.6, i.e. "
-    "4.25-5.75 m; paper 4.3 m): about 250 disks roll out as a monolayer that stays in "
-    "contact with the pile up to the side walls at +-10 m (flat bed, no rolling "
-    "resistance); the deposit at least three disks thick ends at 6-7.5 m"))
+    "measured r_left = 5.90 m ((r - r0)/r0 = 3.72; band 2.4-3.6, i.e. 4.25-5.75 m; paper "
+    "4.3 m), r_right = 5.35 m (in the band), mean 5.63 m; two other seeds 5.74 / 5.74 m and "
+    "5.20 / 5.59 m (in the band). On a flat bed instead (-var rough 0) 10.0 m: the disks "
+    "roll out to the side walls"))
 def test_runout_in_scaling_law_band(collapse_run):
     lo, hi = collapse_run["band_runout"]
     assert (lo, hi) == pytest.approx((2.4, 3.6))
@@ -119,8 +120,9 @@ def test_runout_in_scaling_law_band(collapse_run):
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "measured h_inf = 0.734 m (h_inf/r0 = 0.587; band 1.26-1.32, i.e. 1.575-1.65 m; "
-    "paper 0.93 m; other seeds 0.78-0.85 m): the disks spread far (see the run-out)"))
+    "measured h_inf = 1.192 m (h_inf/r0 = 0.954; band 1.26-1.32 of the quasi-2D channel "
+    "experiments, i.e. 1.575-1.65 m; paper 0.93 m; the 2D continuum law of Lagree et al. "
+    "2011 1.04 m; two other seeds 0.975 m)"))
 def test_height_in_scaling_law_band(collapse_run):
     lo, hi = collapse_run["band_height"]
     assert (lo, hi) == pytest.approx((2.0 ** (1 / 3), 2.0 ** 0.4))
