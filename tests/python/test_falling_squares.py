@@ -123,3 +123,26 @@ def test_square_resting_on_the_bed_from_the_start_feels_its_buoyancy(run_scene, 
         m = (t >= lo) & (t < lo + 0.5)
         f = np.asarray(b["fluid_fy"])[m].mean()
         assert f == pytest.approx(1000 * 9.81 * 0.01, rel=0.01), f"{lo}-{lo + 0.5} s: {f:.2f} N/m"
+
+
+def test_light_square_released_at_its_archimedes_position_keeps_it(run_scene, repo_root, tmp_path):
+    """The density-500 square released free (no locks) at its floating equilibrium, corner
+    down (45 deg) with its centre at the still level (the draft a sqrt(s) = half a
+    diagonal), the fluid inside it removed: the scheme must hold that state. Measured over
+    the last second of 3 s at dx 0.02 m: draft -0.5 % against the level read from the fluid
+    (the still level 0.5 m), tilt 45.0 deg, fluid force 49.05 N/m (its weight 49.05), the
+    nearest particles 0.7-0.9 dx from its faces and the element loads within 1-3 % of
+    hydrostatic. Dropped from 5 cm instead (the tests above) it floats on a cushion of
+    over-pressured fluid left by the impact (docs/bodies.md): the excess is the landing's,
+    not the equilibrium's."""
+    sets = ["numerics.dx=0.02", "numerics.t_end=3.0", "output.progress=false", "output.interval=0.5",
+            "body.0.density=500", "body.0.position=[0.25, 0.5]", "body.0.angle_deg=45"]
+    run_scene(repo_root / "examples/falling_squares/falling_square.toml", tmp_path, sets=sets)
+    b = read_body_csv(tmp_path, "square")
+    m = np.asarray(b["t"]) >= b["t"][-1] - 1.0
+    level = squares.water_level(tmp_path)
+    assert level == pytest.approx(0.5, abs=0.01)
+    lowest = np.asarray(b["y"])[m].mean() - 0.05 * np.sqrt(2.0)
+    assert level - lowest == pytest.approx(squares.corner_down_draft(0.5), rel=0.02)
+    assert abs(np.abs(squares.tilt_deg(b["angle_deg"][m])).mean() - 45.0) < 3.0
+    assert np.asarray(b["fluid_fy"])[m].mean() == pytest.approx(500 * 9.81 * 0.01, rel=0.02)
