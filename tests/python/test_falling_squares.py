@@ -13,6 +13,7 @@ import pytest
 
 from sph_post import squares
 from sph_post.bodies import read_body_csv
+from sph_post.outputs import read_vtk
 
 SETS = ["numerics.dx=0.02", "numerics.t_end=4.0", "output.progress=false", "output.interval=0.05"]
 
@@ -146,3 +147,42 @@ def test_light_square_released_at_its_archimedes_position_keeps_it(run_scene, re
     assert level - lowest == pytest.approx(squares.corner_down_draft(0.5), rel=0.02)
     assert abs(np.abs(squares.tilt_deg(b["angle_deg"][m])).mean() - 45.0) < 3.0
     assert np.asarray(b["fluid_fy"])[m].mean() == pytest.approx(500 * 9.81 * 0.01, rel=0.02)
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+    "measured at dx 0.02 m over 3 s: the void does not close, it grows from 1.5 to 1.75 dx; "
+    "the load reads 66.3 N/m against rho g a (level - bottom) = 61.1 N/m at the level the "
+    "fluid then stands at (+8.6 %; 54.0 N/m once the void is filled): the boundary "
+    "consistency factors balance a wall's pressure at any distance, so a void between a "
+    "body and the fluid is held (docs/bodies.md, 'the landing, not the equilibrium')"))
+def test_void_under_a_fixed_body_closes(run_scene, repo_root, tmp_path):
+    """The cushion of a dropped body in its simplest form: the square held flat (all
+    degrees of freedom locked) with its bottom 6 cm below the still level, the fluid
+    around it on the lattice (0.5 dx from its sides) but one row missing under it, so that
+    the nearest particles start 1.5 dx below its bottom face. Hydrostatic pressure should
+    push the fluid into the void (it is at zero pressure, 6 cm under the surface): asserted
+    are the gap at the end below 1 dx and the load within 2 % of the buoyancy of the
+    immersed part at the level the fluid then stands at."""
+    scene = (repo_root / "examples/falling_squares/falling_square.toml").read_text()
+    block = "[[fluid_block]]\nmin = [0.0, 0.0]\nmax = [0.5, 0.5]\n"
+    assert block in scene
+    blocks = "".join(f"[[fluid_block]]\nmin = [{a}, {b}]\nmax = [{c}, {d}]\n\n" for a, b, c, d in
+                     ((0.0, 0.0, 0.5, 0.42), (0.0, 0.42, 0.2, 0.5), (0.3, 0.42, 0.5, 0.5)))
+    path = tmp_path / "void.toml"
+    path.write_text(scene.replace(block, blocks))
+    sets = ["numerics.dx=0.02", "numerics.t_end=3.0", "output.progress=false", "output.interval=0.5",
+            "body.0.density=500", "body.0.position=[0.25, 0.49]", "body.0.angle_deg=0",
+            'body.0.locks=["x", "y", "rz"]']
+    out = tmp_path / "out"
+    run_scene(path, out, sets=sets)
+    frames = sorted(out.glob("fluid_*.vtu"))
+    X = read_vtk(frames[-1])["points"]
+    under = (np.abs(X[:, 0] - 0.25) < 0.04) & (X[:, 1] < 0.44)
+    level = squares.water_level(out)
+    b = read_body_csv(out, "square")
+    m = np.asarray(b["t"]) >= b["t"][-1] - 1.0
+    load = np.asarray(b["fluid_fy"])[m].mean()
+    gap = (0.44 - X[under, 1].max()) / 0.02
+    buoyancy = 1000 * 9.81 * 0.1 * (level - 0.44)
+    assert gap < 1.0, f"gap {gap:.2f} dx"
+    assert load == pytest.approx(buoyancy, rel=0.02), f"load {load:.2f} N/m, buoyancy {buoyancy:.2f} N/m"
