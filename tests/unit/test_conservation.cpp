@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <random>
 
+#include "scene_builders.hpp"
 #include "sph_ale/rk3.hpp"
 #include "sph_ale/solver.hpp"
 
@@ -16,21 +17,9 @@ using namespace sph_ale;
 namespace {
 
 SimConfig base_config(int dim, int order) {
-  SimConfig c;
-  c.dimension = dim;
-  c.dx = 0.05;
-  c.c0 = 20.0;
-  c.gravity = Vec3::Zero();
+  SimConfig c = test_scenes::free_block(dim, 0.05, dim == 2 ? Vec3(0.5, 0.4, 0.0) : Vec3(0.3, 0.3, 0.3));
   c.order = order;
-  c.domain_min = Vec3::Constant(-1.0);
-  c.domain_max = Vec3::Constant(2.0);
-  if (dim == 2) { c.domain_min.z() = 0; c.domain_max.z() = 0; }
-  FluidBlockSpec b;
-  b.min = Vec3::Zero();
-  b.max = dim == 2 ? Vec3(0.5, 0.4, 0.0) : Vec3(0.3, 0.3, 0.3);
-  b.velocity = dim == 2 ? Vec3(0.7, -0.3, 0.0) : Vec3(0.5, -0.2, 0.3);
-  b.hydrostatic = false;
-  c.blocks.push_back(b);
+  c.blocks[0].velocity = dim == 2 ? Vec3(0.7, -0.3, 0.0) : Vec3(0.5, -0.2, 0.3);
   return c;
 }
 

@@ -8,6 +8,7 @@
 
 #include "coupling/body_system.hpp"
 #include "coupling/shape.hpp"
+#include "scene_builders.hpp"
 #include "sph_ale/rk3.hpp"
 #include "sph_ale/solver.hpp"
 #include "tank_recorder.hpp"
@@ -118,22 +119,7 @@ TEST(RigidBody, LocksHoldTheirVelocity) {
 // weighted over the stages, as the solver integrates it). With the exactly conservative
 // boundary form (wall renormalisation off) the balance holds to round-off.
 TEST(Coupling, FluidPlusBodyMomentumChangesOnlyByGravityAndWalls) {
-  SimConfig c;
-  c.dimension = 2;
-  c.dx = 0.02;
-  c.c0 = 20.0;
-  c.wall_renormalisation = false;
-  c.domain_min = Vec3(-0.1, -0.1, 0);
-  c.domain_max = Vec3(0.7, 0.8, 0);
-  sph_ale::FluidBlockSpec fb;
-  fb.min = Vec3(0, 0, 0);
-  fb.max = Vec3(0.6, 0.3, 0);
-  c.blocks.push_back(fb);
-  sph_ale::WallSpec w;
-  w.name = "tank";
-  w.min = Vec3(0, 0, 0);
-  w.max = Vec3(0.6, 0.7, 0);
-  c.walls.push_back(w);
+  const SimConfig c = test_scenes::closed_tank_2d(0.02, Vec3(0.6, 0.3, 0), Vec3(0.6, 0.7, 0), Vec3(0.7, 0.8, 0));
   sph_ale::Solver solver(c);
   BodiesConfig bc;
   BodySpec sq;

@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "scene_builders.hpp"
 #include "sph_ale/kernel.hpp"
 #include "sph_ale/solver.hpp"
 
@@ -18,19 +19,8 @@ constexpr double kDx = 0.02;
 
 // A 2D block of fluid at rest in free space (no gravity, no walls), 25 x 20 particles.
 SimConfig block_config(double shifting) {
-  SimConfig c;
-  c.dimension = 2;
-  c.dx = kDx;
-  c.c0 = 20.0;
-  c.gravity = Vec3::Zero();
-  c.domain_min = Vec3(-1.0, -1.0, 0.0);
-  c.domain_max = Vec3(2.0, 2.0, 0.0);
+  SimConfig c = test_scenes::free_block(2, kDx, Vec3(0.5, 0.4, 0.0));
   c.particle_shifting = shifting;
-  FluidBlockSpec b;
-  b.min = Vec3::Zero();
-  b.max = Vec3(0.5, 0.4, 0.0);
-  b.hydrostatic = false;
-  c.blocks.push_back(b);
   return c;
 }
 

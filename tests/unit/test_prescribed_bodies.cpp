@@ -5,29 +5,15 @@
 #include <gtest/gtest.h>
 
 #include "coupling/prescribed_bodies.hpp"
+#include "scene_builders.hpp"
 #include "sph_ale/solver.hpp"
 #include "tank_recorder.hpp"
 
 using namespace coupling;
 
 TEST(PrescribedBodies, MeanLoadIsTheFluidsMomentumLoss) {
-  sph_ale::SimConfig c;
-  c.dimension = 2;
-  c.dx = 0.02;
-  c.c0 = 20.0;
-  c.wall_renormalisation = false;
+  sph_ale::SimConfig c = test_scenes::closed_tank_2d(0.02, Vec3(0.6, 0.4, 0), Vec3(0.6, 0.4, 0), Vec3(0.7, 0.5, 0));
   c.wall_min_pressure = 0.0;  // as the body scenes: walls and bodies push, do not pull
-  c.domain_min = Vec3(-0.1, -0.1, 0);
-  c.domain_max = Vec3(0.7, 0.5, 0);
-  sph_ale::FluidBlockSpec fb;
-  fb.min = Vec3(0, 0, 0);
-  fb.max = Vec3(0.6, 0.4, 0);
-  c.blocks.push_back(fb);
-  sph_ale::WallSpec w;
-  w.name = "tank";
-  w.min = Vec3(0, 0, 0);
-  w.max = Vec3(0.6, 0.4, 0);
-  c.walls.push_back(w);
   sph_ale::Solver solver(c);
 
   PrescribedBodies bodies;

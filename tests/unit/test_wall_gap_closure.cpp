@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "scene_builders.hpp"
 #include "sph_ale/solver.hpp"
 #include "sph_ale/wall_gap_closure.hpp"
 
@@ -43,19 +44,8 @@ namespace {
 // lattice puts it (first row gap + dx/2 above it), no gravity; returns the mean height of
 // the lowest row above the bottom after `steps` steps, in dx, and the relative mass change.
 std::pair<double, double> lowest_row_after(double kappa, double gap, int steps) {
-  SimConfig c;
-  c.dimension = 2;
-  c.dx = 0.05;
-  c.c0 = 20.0;
-  c.gravity = Vec3::Zero();
+  SimConfig c = test_scenes::free_block(2, 0.05, Vec3(0.5, 0.4, 0.0));
   c.wall_gap_closure = kappa;
-  c.domain_min = Vec3(-1.0, -1.0, 0.0);
-  c.domain_max = Vec3(2.0, 2.0, 0.0);
-  FluidBlockSpec b;
-  b.min = Vec3::Zero();
-  b.max = Vec3(0.5, 0.4, 0.0);
-  b.hydrostatic = false;
-  c.blocks.push_back(b);
   WallSpec w;
   w.name = "box";
   w.min = Vec3(0.0, -gap, 0.0);
