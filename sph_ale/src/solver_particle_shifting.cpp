@@ -92,8 +92,7 @@ void Solver::shift_particles() {
     }
     double w = P.w[i];  // the step's end state
     if (dr.squaredNorm() > 0.0 && config_.order >= 2) {
-      double dp = P.grad_p[i].dot(dr);
-      if (std::abs(dp) > p_spread_[i]) dp = std::copysign(p_spread_[i], dp);
+      const double dp = bounded_pressure_increment(i, P.grad_p[i].dot(dr));
       w = P.m[i] / eos_.density(eos_.pressure(P.m[i] / w) + dp);
     }
     shift_volume_[i] = w * (1.0 + div);

@@ -11,6 +11,7 @@
 // Pair fluxes are evaluated once per unordered pair in a canonical order, so mass and
 // momentum are conserved to round-off. Time stepping: SSP-RK3 (rk3.hpp).
 #pragma once
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -143,6 +144,11 @@ class Solver {
   void compute_element_loads();
   void rhs(double t, int stage, BoundaryMotion* motion);
   PrimitiveState wall_side_state(std::size_t i, const Vec3& at) const;
+  // a pressure increment dp from particle i along its MUSCL gradient, bounded by the spread
+  // of its neighbours' pressures (no new extrema beyond the stencil's)
+  double bounded_pressure_increment(std::size_t i, double dp) const {
+    return std::abs(dp) > p_spread_[i] ? std::copysign(p_spread_[i], dp) : dp;
+  }
   void compute_wall_factors();
   void apply_wall_gap_closure();
   void shift_particles();
