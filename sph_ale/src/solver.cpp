@@ -111,10 +111,12 @@ void Solver::update_derived() {
   // 2D tank 100 particles x0.87, 225 x0.98, 400 x1.34; dam break 1250 x1.57; 3D tank
   // 1000 x1.71, 2197 x1.85.
   parallel_ = static_cast<double>(n) * lattice_neighbours_ >= kMinParallelPairs;
+  if (inv_c2_.size() < n) inv_c2_.resize(n);  // only grows: no allocation in steady steps
 #pragma omp parallel for schedule(static) if (parallel_)
   for (std::size_t i = 0; i < n; ++i) {
     P.rho[i] = P.m[i] / P.w[i];
     eos_.pressure_and_sound_speed(P.rho[i], P.p[i], P.c[i]);
+    inv_c2_[i] = 1.0 / (P.c[i] * P.c[i]);
     P.u[i] = P.mom[i] / P.m[i];
     P.u0[i] = P.u[i];  // Lagrangian transport; the wall gap closure corrects it beside walls
   }

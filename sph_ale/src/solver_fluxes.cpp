@@ -107,9 +107,9 @@ void Solver::compute_pair_fluxes() {
     const VecD ua = P.u[a].template head<Dim>();
     const VecD gpa = P.grad_p[a].template head<Dim>();
     const MatD gua = P.grad_u[a].template topLeftCorner<Dim, Dim>();
-    const double pa = P.p[a], ca = P.c[a], rhoa = P.rho[a], inv_ca2 = 1.0 / (ca * ca);
+    const double pa = P.p[a], ca = P.c[a], rhoa = P.rho[a], inv_ca2 = inv_c2_[a];
     const double wa2 = 2.0 * P.w[a];
-    const Vec3 u0a = P.u0[a];
+    const VecD u0a = P.u0[a].template head<Dim>();
     for (std::size_t k = pair_start_[a]; k < pair_start_[a + 1]; ++k) {
       const std::size_t b = pair_j_[k];
       if (b < a) continue;
@@ -119,35 +119,38 @@ void Solver::compute_pair_fluxes() {
         pair_flux_mom_[k].setZero();
         continue;
       }
-      const Vec3 e = pair_grad_[k] * (1.0 / dw);
-      PrimitiveState L, R;
+      const VecD e = pair_grad_[k].template head<Dim>() * (1.0 / dw);
+      const double inv_cb2 = inv_c2_[b];
+      PrimitiveStateT<VecD> L, R;
       if constexpr (Muscl) {
         const VecD rab = P.x[b].template head<Dim>() - xa;
-        const double pb = P.p[b], cb = P.c[b];
+        const double pb = P.p[b];
         const double pL = pa + limited_increment(0.5 * gpa.dot(rab), 0.5 * (pb - pa), Lim);
         const double pR = pb + limited_increment(-0.5 * P.grad_p[b].template head<Dim>().dot(rab), 0.5 * (pa - pb), Lim);
         const VecD ga = 0.5 * (gua * rab);
         const VecD gb = -0.5 * (P.grad_u[b].template topLeftCorner<Dim, Dim>() * rab);
         const VecD ub = P.u[b].template head<Dim>();
         const VecD half = 0.5 * (ub - ua);
-        Vec3 uL = Vec3::Zero(), uR = Vec3::Zero();  // z stays 0 in 2D
+        VecD uL, uR;
         for (int c = 0; c < Dim; ++c) {
           uL[c] = ua[c] + limited_increment(ga[c], half[c], Lim);
           uR[c] = ub[c] + limited_increment(gb[c], -half[c], Lim);
         }
         // density and sound speed linearised about each particle (acoustic solver)
-        L = PrimitiveState{rhoa + (pL - pa) * inv_ca2, pL, ca, uL};
-        R = PrimitiveState{P.rho[b] + (pR - pb) / (cb * cb), pR, cb, uR};
+        L = PrimitiveStateT<VecD>{rhoa + (pL - pa) * inv_ca2, pL, ca, uL};
+        R = PrimitiveStateT<VecD>{P.rho[b] + (pR - pb) * inv_cb2, pR, P.c[b], uR};
       } else {
-        L = PrimitiveState{rhoa, pa, ca, P.u[a]};
-        R = PrimitiveState{P.rho[b], P.p[b], P.c[b], P.u[b]};
+        L = PrimitiveStateT<VecD>{rhoa, pa, ca, ua};
+        R = PrimitiveStateT<VecD>{P.rho[b], P.p[b], P.c[b], P.u[b].template head<Dim>()};
       }
-      const double s = 0.5 * (u0a + P.u0[b]).dot(e);
-      const StarState st = solve_pair_riemann(L, R, e, s, eos_);
+      const double s = 0.5 * (u0a + P.u0[b].template head<Dim>()).dot(e);
+      const StarStateT<VecD> st = solve_pair_riemann(L, R, e, s, inv_ca2, inv_cb2);
       const double rel = st.un - s;
       const double scale = wa2 * P.w[b] * dw;
       pair_flux_m_[k] = scale * st.rho * rel;
-      pair_flux_mom_[k] = scale * (st.rho * rel * st.u + st.p * e);
+      Vec3 mom = Vec3::Zero();  // z stays 0 in 2D
+      mom.template head<Dim>() = scale * (st.rho * rel * st.u + st.p * e);
+      pair_flux_mom_[k] = mom;
     }
   }
 }

@@ -20,37 +20,50 @@
 
 namespace sph_ale {
 
-struct PrimitiveState {
+// V: the velocity vector type (Vec3; the solver's 2D and 3D loops use Eigen vectors of
+// their dimension, so that 2D pairs do no z arithmetic).
+template <class V>
+struct PrimitiveStateT {
   double rho;  // density, kg/m^3
   double p;    // pressure, Pa
   double c;    // sound speed, m/s
-  Vec3 u;      // velocity, m/s
+  V u;         // velocity, m/s
 };
+using PrimitiveState = PrimitiveStateT<Vec3>;
 
-struct StarState {
+template <class V>
+struct StarStateT {
   double rho;
   double p;
   double un;  // normal velocity of the contact
-  Vec3 u;     // full velocity in the star region (normal from the solver, tangential upwind)
+  V u;        // full velocity in the star region (normal from the solver, tangential upwind)
 };
+using StarState = StarStateT<Vec3>;
 
-inline StarState solve_pair_riemann(const PrimitiveState& L, const PrimitiveState& R,
-                                    const Vec3& n, double interface_speed,
-                                    const TaitEOS& eos) {
+// inv_cL2, inv_cR2: 1 / c^2 of each side (the solver keeps them per particle)
+template <class V>
+inline StarStateT<V> solve_pair_riemann(const PrimitiveStateT<V>& L, const PrimitiveStateT<V>& R, const V& n,
+                                        double interface_speed, double inv_cL2, double inv_cR2) {
   const double uL = L.u.dot(n);
   const double uR = R.u.dot(n);
   const double ZL = L.rho * L.c;
   const double ZR = R.rho * R.c;
   const double inv = 1.0 / (ZL + ZR);
-  StarState s;
+  StarStateT<V> s;
   s.p = (ZR * L.p + ZL * R.p + ZL * ZR * (uL - uR)) * inv;
   s.un = (ZL * uL + ZR * uR + L.p - R.p) * inv;
   const bool left = s.un - interface_speed >= 0.0;
-  const PrimitiveState& K = left ? L : R;
-  s.rho = K.rho + (s.p - K.p) / (K.c * K.c);
+  const PrimitiveStateT<V>& K = left ? L : R;
+  s.rho = K.rho + (s.p - K.p) * (left ? inv_cL2 : inv_cR2);
   s.u = K.u + (s.un - K.u.dot(n)) * n;
-  (void)eos;
   return s;
+}
+
+inline StarState solve_pair_riemann(const PrimitiveState& L, const PrimitiveState& R,
+                                    const Vec3& n, double interface_speed,
+                                    const TaitEOS& eos) {
+  (void)eos;
+  return solve_pair_riemann(L, R, n, interface_speed, 1.0 / (L.c * L.c), 1.0 / (R.c * R.c));
 }
 
 inline StarState solve_wall_riemann(const PrimitiveState& L, const Vec3& n,

@@ -182,6 +182,7 @@ class Solver {
   std::vector<Vec3> pair_flux_mom_;        // same for momentum
   std::vector<std::size_t> wall_start_, wall_b_;
   std::vector<double> wall_w_;   // W_ib times the consistency factor
+  std::vector<double> inv_c2_;   // 1 / c^2 of every particle, halo included (update_derived)
   struct NeighbourBuffer {  // one thread's block of pair and wall lists
     std::vector<std::size_t> j, b;
     std::vector<double> dw, w;
