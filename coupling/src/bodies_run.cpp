@@ -1,6 +1,7 @@
 #include "coupling/bodies_run.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -11,6 +12,12 @@ namespace coupling {
 namespace {
 
 constexpr double kLightBodyRatio = 0.2;
+// fluid clearance of a body element (solver.element_clearance) beyond which the element
+// faces a void: the lattice puts the first row at 0.5 dx, a body released at its floating
+// equilibrium keeps 0.5-0.9 dx, a dropped one 1.6-2.1 dx (docs/bodies.md)
+constexpr double kVoidClearanceDx = 1.25;
+// warn at the end of a run where voids cover more of a body's wetted surface than this
+constexpr double kVoidWarningFraction = 0.25;
 
 double angle_about_z_deg(const Quat& q) {
   return 2.0 * std::atan2(q.z(), q.w()) * 180.0 / std::numbers::pi;
@@ -61,12 +68,16 @@ void BodiesRun::attach(sph_ale::Solver& solver) {
   });
   impulse_at_row_.assign(system_->bodies().size(), Vec3::Zero());
   tail_impulse0_.assign(system_->bodies().size(), Vec3::Zero());
+  tail_clearance_.assign(system_->bodies().size(), 0.0);
+  tail_void_.assign(system_->bodies().size(), 0.0);
+  tail_rows_.assign(system_->bodies().size(), 0);
   row_interval_ = cfg.output_interval / 100.0;
   tail_start_ = 0.8 * cfg.t_end;
 }
 
 void BodiesRun::open(const std::string& dir) {
   csv_.clear();
+  writes_ = !dir.empty();
   // dir "" (MPI ranks other than 0): streams that are never opened, whose writes do nothing
   auto stream = [&](const std::string& file) {
     return dir.empty() ? std::make_unique<std::ofstream>() : std::make_unique<std::ofstream>(dir + "/" + file);
@@ -76,7 +87,7 @@ void BodiesRun::open(const std::string& dir) {
     f->precision(12);
     *f << "t,x,y,z,qw,qx,qy,qz,angle_deg,vx,vy,vz,wx,wy,wz,fluid_fx,fluid_fy,fluid_fz,"
           "fluid_tx,fluid_ty,fluid_tz,contact_jx,contact_jy,contact_jz,contact_fx,contact_fy,"
-          "contact_fz\n";
+          "contact_fz,clearance_dx,void_fraction\n";
     csv_.push_back(std::move(f));
   }
   contacts_csv_ = stream("contacts.csv");
@@ -84,9 +95,28 @@ void BodiesRun::open(const std::string& dir) {
   *contacts_csv_ << "t_impact,body,other,approach_speed,normal_impulse\n";
 }
 
-void BodiesRun::write_rows(double t) {
+BodiesRun::Clearance BodiesRun::clearance_of(std::size_t body, const sph_ale::Solver& solver) const {
+  // area-weighted over the wetted elements (a particle in front within the support)
+  const sph_ale::SurfaceElements& E = solver.elements();
+  const BodySurfaces& S = system_->surfaces();
+  const double dx = solver.config().dx, reach = 2.0 * solver.config().h();
+  double area = 0.0, sum = 0.0, voids = 0.0;
+  for (std::size_t e = S.first_element(body); e < S.first_element(body) + S.element_count(body); ++e) {
+    const double c = clearance_[e];
+    if (!(c < reach)) continue;
+    area += E.area[e];
+    sum += E.area[e] * c / dx;
+    if (c > kVoidClearanceDx * dx) voids += E.area[e];
+  }
+  if (area <= 0.0) return {std::nan(""), std::nan("")};
+  return {sum / area, voids / area};
+}
+
+void BodiesRun::write_rows(const sph_ale::Solver& solver) {
+  const double t = solver.time();
   const auto& bodies = system_->bodies();
   const double span = t - last_row_t_;
+  solver.element_clearance(clearance_);  // collective under MPI: every rank writes rows
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const RigidBody& b = bodies[k];
     const BodyState& s = b.state();
@@ -101,8 +131,14 @@ void BodiesRun::write_rows(double t) {
                      l.force.x(), l.force.y(), l.force.z(), l.torque.x(), l.torque.y(),
                      l.torque.z(), J.x(), J.y(), J.z(), f.x(), f.y(), f.z()})
       o << ',' << v;
-    o << '\n';
+    const Clearance c = clearance_of(k, solver);
+    o << ',' << c.mean_dx << ',' << c.void_fraction << '\n';
     impulse_at_row_[k] = J;
+    if (t >= tail_start_ && std::isfinite(c.mean_dx)) {
+      tail_clearance_[k] += c.mean_dx;
+      tail_void_[k] += c.void_fraction;
+      ++tail_rows_[k];
+    }
   }
   last_row_t_ = t;
 }
@@ -123,13 +159,13 @@ void BodiesRun::after_step(const sph_ale::Solver& solver) {
     tail_impulse0_ = system_->contact_impulse();
   }
   if (t >= next_row_ - 1e-12 * solver.config().t_end) {
-    write_rows(t);
+    write_rows(solver);
     next_row_ = t + row_interval_;
   }
 }
 
 void BodiesRun::write_frame(const sph_ale::Solver& solver, const std::string&, bool) {
-  if (solver.steps() == 0) write_rows(solver.time());
+  if (solver.steps() == 0) write_rows(solver);
   for (auto& f : csv_) f->flush();
   contacts_csv_->flush();
 }
@@ -174,6 +210,17 @@ nlohmann::json BodiesRun::metrics(const sph_ale::Solver& solver) const {
     if (tail_t0_ >= 0.0 && tail > 0.0)
       j["contact_force_mean_last_fifth_N"] =
           vec_json((system_->contact_impulse()[k] - tail_impulse0_[k]) / tail, dim);
+    if (tail_rows_[k] > 0) {
+      const double clearance = tail_clearance_[k] / tail_rows_[k], voids = tail_void_[k] / tail_rows_[k];
+      j["fluid_clearance_dx_mean_last_fifth"] = clearance;
+      j["void_fraction_mean_last_fifth"] = voids;
+      if (voids > kVoidWarningFraction && writes_)
+        std::fprintf(stderr,
+                     "warning: body '%s': over the last fifth of the run the fluid stands off %.0f %% of its "
+                     "wetted surface (more than %.3g dx; mean clearance %.2f dx, 0.5 dx on a lattice): its "
+                     "fluid load over-reads (docs/bodies.md, 'the landing, not the equilibrium')\n",
+                     b.name().c_str(), 100.0 * voids, kVoidClearanceDx, clearance);
+    }
     out[b.name()] = j;
   }
   return {{"bodies", out}, {"impacts", impacts_}, {"contact_max_overlap_m", max_overlap_},

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -247,6 +248,21 @@ void Solver::build_neighbours() {
     }
   }
   compute_wall_factors();
+}
+
+void Solver::element_clearance(std::vector<double>& clearance) const {
+  const Particles& P = particles_;
+  const SurfaceElements& E = elements_;
+  clearance.assign(E.size(), std::numeric_limits<double>::infinity());
+  const double lateral = 0.75 * config_.dx;
+  for (std::size_t i = 0; i < owned() && i + 1 < wall_start_.size(); ++i)
+    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
+      const std::size_t b = wall_b_[k];
+      const Vec3 d = P.x[i] - E.x[b];
+      const double dn = d.dot(E.n[b]);
+      if (dn > 0.0 && (d - dn * E.n[b]).norm() < lateral) clearance[b] = std::min(clearance[b], dn);
+    }
+  if (decomp_ && !element_reduction_ && !clearance.empty()) decomp_->min(clearance.data(), static_cast<int>(clearance.size()));
 }
 
 void Solver::rhs(double t, int stage, BoundaryMotion* motion) {

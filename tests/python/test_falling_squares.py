@@ -13,7 +13,7 @@ import pytest
 
 from sph_post import squares
 from sph_post.bodies import read_body_csv
-from sph_post.outputs import read_vtk
+from sph_post.outputs import read_summary, read_vtk
 
 SETS = ["numerics.dx=0.02", "numerics.t_end=4.0", "output.progress=false", "output.interval=0.05"]
 
@@ -23,8 +23,9 @@ def runs(run_scene, repo_root, tmp_path_factory):
     out = {}
     for rho in (500, 1000, 2000):
         d = tmp_path_factory.mktemp(f"square{rho}")
-        run_scene(repo_root / "examples/falling_squares/falling_square.toml", d,
-                  sets=SETS + [f"body.0.density={rho}"])
+        cp, _ = run_scene(repo_root / "examples/falling_squares/falling_square.toml", d,
+                          sets=SETS + [f"body.0.density={rho}"])
+        (d / "stderr.txt").write_text(cp.stderr)
         out[rho] = d
     # the heavy square released at x = 0.4 m instead of 0.25 m: it lands 1.8 dx from the
     # left wall, after crossing the tank
@@ -54,7 +55,9 @@ def test_light_square_tilt_within_3_deg(runs):
     assert abs(np.abs(squares.tilt_deg(b["angle_deg"][m])).mean() - 45.0) < 3.0
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="floats 3 cm high at dx 0.02 (2 cm at dx 0.0125): draft 25-40 % short of a sqrt(s)")
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+    "floats on the cushion its landing leaves: draft -33.4 % at dx 0.02 m over 3-4 s "
+    "(-12.7 % at dx 0.0125 m, 3 s; fluid clearance 1.79 dx, all of the wetted surface void)"))
 def test_light_square_archimedes_draft_within_2_percent(runs):
     b, m = last_second(runs[500])
     level = 0.5 + 0.5 * 0.1 * 0.1 / 0.5  # still level plus the displaced area over the width
@@ -138,7 +141,12 @@ def test_light_square_released_at_its_archimedes_position_keeps_it(run_scene, re
     not the equilibrium's."""
     sets = ["numerics.dx=0.02", "numerics.t_end=3.0", "output.progress=false", "output.interval=0.5",
             "body.0.density=500", "body.0.position=[0.25, 0.5]", "body.0.angle_deg=45"]
-    run_scene(repo_root / "examples/falling_squares/falling_square.toml", tmp_path, sets=sets)
+    cp, summary = run_scene(repo_root / "examples/falling_squares/falling_square.toml", tmp_path, sets=sets)
+    # the fluid touches it: clearance 0.76 dx, no void (a dropped square: 1.79 dx, all void)
+    body = summary["metrics"]["bodies"]["square"]
+    assert body["fluid_clearance_dx_mean_last_fifth"] < 1.0
+    assert body["void_fraction_mean_last_fifth"] == 0.0
+    assert "stands off" not in cp.stderr
     b = read_body_csv(tmp_path, "square")
     m = np.asarray(b["t"]) >= b["t"][-1] - 1.0
     level = squares.water_level(tmp_path)
@@ -186,3 +194,20 @@ def test_void_under_a_fixed_body_closes(run_scene, repo_root, tmp_path):
     buoyancy = 1000 * 9.81 * 0.1 * (level - 0.44)
     assert gap < 1.0, f"gap {gap:.2f} dx"
     assert load == pytest.approx(buoyancy, rel=0.02), f"load {load:.2f} N/m, buoyancy {buoyancy:.2f} N/m"
+
+
+def test_void_diagnostic_of_the_dropped_squares(runs):
+    """Every body row carries the fluid clearance of its wetted surface (area-weighted mean,
+    in dx) and the fraction of it facing a void (clearance > 1.25 dx); summary.json has
+    their means over the last fifth, and the run warns where voids cover more than a
+    quarter of the wetted surface. Measured at dx 0.02 m: the dropped light square 1.79 dx,
+    all of it void (the warning is printed); released at its equilibrium 0.76 dx, none
+    (test above)."""
+    for rho in (500, 1000, 2000):
+        body = read_summary(runs[rho])["metrics"]["bodies"]["square"]
+        clearance, voids = body["fluid_clearance_dx_mean_last_fifth"], body["void_fraction_mean_last_fifth"]
+        assert 0.0 < clearance < 3.0 and 0.0 <= voids <= 1.0
+        warned = "stands off" in (runs[rho] / "stderr.txt").read_text()
+        assert warned == (voids > 0.25), (rho, clearance, voids, warned)
+        b = read_body_csv(runs[rho], "square")
+        assert "clearance_dx" in b and "void_fraction" in b

@@ -3,7 +3,9 @@
 //   body_<name>.csv  t, position, orientation (quaternion and angle about z), velocity,
 //                    angular velocity, fluid force and torque, cumulative contact impulse,
 //                    mean contact force since the previous row (rows every output
-//                    interval / 100)
+//                    interval / 100), fluid clearance of its wetted surface (area-
+//                    weighted mean, in dx) and the fraction of it facing a void
+//                    (clearance > 1.25 dx; Solver::element_clearance)
 //   contacts.csv     one row per bouncing impact: time of impact, body, other, approach
 //                    speed, normal impulse
 // and the metrics.bodies object of summary.json. Body surfaces, coloured by pressure,
@@ -35,7 +37,11 @@ class BodiesRun : public sph_ale::RunExtension {
   const BodySystem& system() const { return *system_; }
 
  private:
-  void write_rows(double t);
+  struct Clearance {
+    double mean_dx, void_fraction;  // NaN where no element is wetted
+  };
+  void write_rows(const sph_ale::Solver& solver);
+  Clearance clearance_of(std::size_t body, const sph_ale::Solver& solver) const;
 
   BodiesConfig config_;
   std::unique_ptr<BodySystem> system_;
@@ -46,6 +52,10 @@ class BodiesRun : public sph_ale::RunExtension {
   // mean contact force over the last fifth of the run
   double tail_start_ = 0.0, tail_t0_ = -1.0;
   std::vector<Vec3> tail_impulse0_;
+  std::vector<double> tail_clearance_, tail_void_;  // sums over the rows of the last fifth
+  std::vector<std::size_t> tail_rows_;
+  std::vector<double> clearance_;  // per element, at the last row
+  bool writes_ = false;            // this rank writes the outputs (rank 0)
   std::size_t impacts_ = 0;
   std::size_t removed_particles_ = 0;
   double max_overlap_ = 0.0;

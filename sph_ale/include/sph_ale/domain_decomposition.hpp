@@ -68,6 +68,7 @@ class DomainDecomposition {
   std::optional<BlowUp> agree(const std::optional<BlowUp>& local) const;
 
   void sum(double* values, int count) const;
+  void min(double* values, int count) const;  // element-wise minimum over the ranks
   double max(double value) const;
   long long sum(long long value) const;
   // The all-ranks particle set gathered on rank 0 (output frames only); others get empty.

@@ -123,6 +123,14 @@ class Solver {
 
   FluidTotals totals() const;
   double probe_pressure(const Vec3& position) const;  // Shepard-normalised kernel sum
+  // Fluid clearance of each surface element (m): the smallest distance along its normal
+  // of a fluid particle in front of it (lateral offset below 0.75 dx) among the particles
+  // whose support holds it; +infinity where none. On a lattice beside a wall 0.5 dx; a
+  // void between a body and the fluid shows as more than about 1.25 dx (docs/bodies.md).
+  // From the neighbour lists of the last stage; collective under a regular-grid MPI
+  // decomposition (minimum over the ranks); with an element reduction (the LIGGGHTS fix)
+  // the values are this rank's.
+  void element_clearance(std::vector<double>& clearance) const;
   double max_speed_seen() const { return max_speed_seen_; }
   std::size_t wall_penetrations() const { return penetrations_; }
   // Film loads of the last evaluated stage (film_pressure.hpp).
