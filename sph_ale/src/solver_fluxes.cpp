@@ -83,9 +83,9 @@ PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
   const Particles& P = particles_;
   if (config_.order < 2) return PrimitiveState{P.rho[i], P.p[i], P.c[i], P.u[i]};
   const Vec3 d = at - P.x[i];
+  // both increments bounded by the spread of the neighbour values (no new extrema)
   const double dp = bounded_pressure_increment(i, P.grad_p[i].dot(d));
   Vec3 du = P.grad_u[i] * d;
-  // bounded by the spread of the neighbour values (no new extrema beyond the stencil's)
   const double dun = du.norm();
   if (dun > u_spread_[i]) du *= u_spread_[i] / dun;
   return PrimitiveState{P.rho[i] + dp / (P.c[i] * P.c[i]), P.p[i] + dp, P.c[i], P.u[i] + du};
