@@ -33,7 +33,7 @@ void Solver::compute_gradients() {
     MatD M = MatD::Zero();
     VecD gp = VecD::Zero();
     MatD gu = MatD::Zero();
-    double ps = 0.0, us = 0.0;
+    double ps = 0.0, us2 = 0.0;  // largest |dp| and |du|^2 over the neighbours
     const VecD xi = P.x[i].template head<Dim>();
     const VecD ui = P.u[i].template head<Dim>();
     const double pi = P.p[i];
@@ -46,7 +46,7 @@ void Solver::compute_gradients() {
       gp += dp * gw;
       gu.noalias() += du * gw.transpose();
       ps = std::max(ps, std::abs(dp));
-      us = std::max(us, du.norm());
+      us2 = std::max(us2, du.squaredNorm());
     }
     // Renormalised gradient (Randles & Libersky 1996): exact for linear fields where the
     // correction matrix is well conditioned; first order (zero slope) where it is not
@@ -66,7 +66,7 @@ void Solver::compute_gradients() {
       P.grad_u[i].template topLeftCorner<Dim, Dim>() = gu * Minv;
     }
     p_spread_[i] = ps;
-    u_spread_[i] = us;
+    u_spread_[i] = std::sqrt(us2);  // one root per particle (sqrt is monotonic: the same value)
   }
 }
 
