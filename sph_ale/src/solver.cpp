@@ -255,7 +255,8 @@ void Solver::element_clearance(std::vector<double>& clearance) const {
   const SurfaceElements& E = elements_;
   clearance.assign(E.size(), std::numeric_limits<double>::infinity());
   const double lateral = 0.75 * config_.dx;
-  for (std::size_t i = 0; i < owned() && i + 1 < wall_start_.size(); ++i)
+  const std::size_t listed = wall_start_.empty() ? 0 : std::min(owned(), wall_start_.size() - 1);
+  for (std::size_t i = 0; i < listed; ++i)
     for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
       const std::size_t b = wall_b_[k];
       const Vec3 d = P.x[i] - E.x[b];

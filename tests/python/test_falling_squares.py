@@ -77,7 +77,7 @@ def test_neutral_square_stays_submerged_nearly_at_rest(runs):
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "with numerics.free_surface_images (the default since 2026-12-17) the square released at "
     "x = 0.25 m lodges against the right wall tilted 15 deg, still moving (up to 3.1e-2 m/s in "
-    "the last second): contact 29.1 N/m over 3-4 s (30.0 before the 1/c^2 change) (97.9 N/m, flat, at rest, without the key); released at six places it reads within "
+    "the last second): contact 29.1 N/m over 3-4 s (30.0 before the 1/c^2 change; 97.9 N/m, flat, at rest, without the key); released at six places it reads within "
     "2 % in none with the key and in one (this one) without: mean |error| 58 / 61 % (docs/bodies.md)"))
 def test_heavy_square_rests_on_the_bed(runs):
     b, m = last_second(runs[2000])

@@ -21,18 +21,20 @@ def fixed_sphere(run_scene, repo_root, tmp_path_factory):
                            sets=["numerics.t_end=0.1", "output.vtk=false", "output.progress=false"])
     b = read_body_csv(out, "sphere")
     buoyancy = 1000.0 * 9.81 * 4.0 / 3.0 * math.pi * 0.075**3
-    return summary, np.asarray(b["fluid_fz"]) / buoyancy
+    lateral = np.hypot(b["fluid_fx"], b["fluid_fy"]) / buoyancy
+    return summary, np.asarray(b["fluid_fz"]) / buoyancy, lateral
 
 
 def test_buoyancy_of_a_fixed_sphere_every_row_within_8_percent(fixed_sphere):
-    summary, fz = fixed_sphere
+    summary, fz, lateral = fixed_sphere
     assert summary["metrics"]["fluid_particles_removed_inside_bodies"] > 0
     assert np.abs(fz - 1.0).max() < 0.08  # measured 2.5 %
+    assert lateral.max() < 0.05  # measured 3.2 % (asserted before the test was split)
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "mean -1.8 % over 0.1 s with numerics.free_surface_images (the default since 2026-12-17; "
     "+0.14 % without it, where the tank's contact-line error compensated the sphere's own)"))
 def test_buoyancy_of_a_fixed_sphere_within_1_percent(fixed_sphere):
-    _, fz = fixed_sphere
+    _, fz, _ = fixed_sphere
     assert fz.mean() == pytest.approx(1.0, rel=0.01)
