@@ -168,6 +168,9 @@ sph_ale::SimConfig FixSphAle::fluid_config() {
   } catch (const std::exception& e) {
     fail(e.what());
   }
+  if (!scene.open_boundaries.empty())
+    fail("the scene has [[open_boundary]] entries (\"" + scene.open_boundaries[0].name +
+         "\"); open boundaries run in the standalone sph-ale only, not yet through the fix");
   if (!scene.bodies.bodies.empty())
     fail("the scene has [[body]] entries; with LIGGGHTS the bodies are the atoms of "
          "the fix's group");

@@ -715,6 +715,40 @@ void Reader::validate(Scene& cfg) {
     }
   }
 
+  const double g_norm = cfg.gravity.norm();
+  const Vec3 up = g_norm > 0.0 ? Vec3(-cfg.gravity / g_norm) : Vec3::Zero();
+  for (std::size_t i = 0; i < cfg.open_boundaries.size(); ++i) {
+    OpenBoundarySpec& o = cfg.open_boundaries[i];
+    const std::string p = "open_boundary[" + std::to_string(i) + "]";
+    if (!node_of_.count(p + ".name") && !override_of_.count(p + ".name"))
+      o.name = "open" + std::to_string(i);
+    if (!valid_name(o.name))
+      bad(p + ".name", "invalid name " + quote(o.name) + " (use letters, digits, '_', '-' and '.')");
+    if (auto [it, fresh] = wall_names.emplace(o.name, i); !fresh)
+      bad(p + ".name", "duplicate name " + quote(o.name) + " (names are unique among walls, open boundaries and bodies)");
+    if (o.axis >= dim_)
+      bad(p + ".normal", "normal along " + std::string(kAxis[o.axis]) + " does not exist in " +
+                             std::to_string(dim_) + "D");
+    for (int d = 0; d < dim_; ++d) {
+      if (d == o.axis && o.max[d] != o.min[d])
+        bad(p + ".max", "an open boundary is flat along its normal: max." + std::string(kAxis[d]) + " = " +
+                            number_text(o.max[d]) + " must equal min." + kAxis[d] + " = " + number_text(o.min[d]));
+      if (d != o.axis && !(o.max[d] - o.min[d] >= cfg.dx))
+        bad(p + ".max", "max." + std::string(kAxis[d]) + " - min." + kAxis[d] + " = " +
+                            number_text(o.max[d] - o.min[d]) + " m must be at least numerics.dx = " +
+                            number_text(cfg.dx) + " m");
+    }
+    check_inside_domain(cfg, o.min, o.max, p, p + ".min", p + ".max");
+    const bool has_level = node_of_.count(p + ".level") || override_of_.count(p + ".level");
+    if (!(g_norm > 0.0))
+      fail(p, p + " (" + quote(o.name) + "): open boundaries need gravity (their pressure is hydrostatic)");
+    if (o.kind == OpenBoundarySpec::Kind::Outflow && !has_level)
+      fail(p + ".level", p + ".level is required for an outflow (" + quote(o.name) +
+                             "): the free-surface height of its imposed pressure");
+    if (o.kind == OpenBoundarySpec::Kind::Inflow && !has_level)
+      o.level = std::max(o.min.dot(up), o.max.dot(up));
+  }
+
   if (cfg.blocks.empty() && cfg.bodies.bodies.empty())
     fail("fluid_block", "at least one [[fluid_block]] or [[body]] entry is required, found none");
   if (cfg.blocks.empty() && !(cfg.max_dt > 0.0))

@@ -63,6 +63,13 @@ const std::vector<SectionSpec>& sections() {
        .description = "zero or more; a rigid body moved by gravity, the fluid and contacts",
        .resize = [](Scene& c, std::size_t n) { c.bodies.bodies.resize(n); }},
       {.name = "contact", .description = "hard-sphere (impulse) contacts between bodies and walls"},
+      {.name = "open_boundary",
+       .array = true,
+       .discriminator = "type",
+       .description = "zero or more; an inflow or outflow: a flat axis-aligned rectangle (segment "
+                      "in 2D) of surface elements; particles are created at an inflow and removed "
+                      "behind an outflow (serial and OpenMP runs; not under MPI yet)",
+       .resize = [](Scene& c, std::size_t n) { c.open_boundaries.resize(n); }},
       {.name = "probe",
        .array = true,
        .description = "zero or more; pressure sampled at a point",
@@ -252,6 +259,43 @@ const std::vector<KeySpec>& keys() {
       {.path = "wall[].velocity", .type = T::Vector, .default_text = "zero", .unit = "m/s",
        .description = "prescribed translation velocity of the wall",
        .set = [](Target& t, const Value& v) { t.cfg.walls[t.index].velocity = v.vector; }},
+
+      // [[open_boundary]]
+      {.path = "open_boundary[].type", .type = T::String, .default_text = "required",
+       .description = "inflow (imposed normal velocity, particles created) or outflow (imposed "
+                      "hydrostatic pressure, particles removed)",
+       .required = true, .choices = {"inflow", "outflow"},
+       .set = [](Target& t, const Value& v) {
+         t.cfg.open_boundaries[t.index].kind =
+             v.string == "outflow" ? OpenBoundarySpec::Kind::Outflow : OpenBoundarySpec::Kind::Inflow;
+       }},
+      {.path = "open_boundary[].name", .type = T::String, .default_text = "\"open<i>\"",
+       .description = "unique name (also unique among walls and bodies) used in the output",
+       .set = [](Target& t, const Value& v) { t.cfg.open_boundaries[t.index].name = v.string; }},
+      {.path = "open_boundary[].min", .type = T::Vector, .default_text = "required", .unit = "m",
+       .description = "lower corner of the rectangle (segment in 2D), inside the domain", .required = true,
+       .set = [](Target& t, const Value& v) { t.cfg.open_boundaries[t.index].min = v.vector; }},
+      {.path = "open_boundary[].max", .type = T::Vector, .default_text = "required", .unit = "m",
+       .description = "upper corner; equal to min along the normal's axis, greater along the others",
+       .required = true,
+       .set = [](Target& t, const Value& v) { t.cfg.open_boundaries[t.index].max = v.vector; }},
+      {.path = "open_boundary[].normal", .type = T::String, .default_text = "required",
+       .description = "direction into the fluid", .required = true,
+       .choices = {"+x", "-x", "+y", "-y", "+z", "-z"},
+       .set = [](Target& t, const Value& v) {
+         auto& o = t.cfg.open_boundaries[t.index];
+         o.axis = v.string[1] - 'x';
+         o.side = v.string[0] == '-' ? -1.0 : 1.0;
+       }},
+      {.path = "open_boundary[].speed", .type = T::Number, .default_text = "required", .unit = "m/s",
+       .description = "inflow: velocity along the normal into the fluid", .required = true,
+       .min = 0.0, .min_exclusive = true, .variants = {"inflow"},
+       .set = [](Target& t, const Value& v) { t.cfg.open_boundaries[t.index].speed = v.number; }},
+      {.path = "open_boundary[].level", .type = T::Number, .default_text = "see description", .unit = "m",
+       .description = "height (along -g) of the free surface: outflow (required): the imposed "
+                      "pressure rho0 |g| (level - height), zero above; inflow: the hydrostatic "
+                      "pressure of the created particles (default: the rectangle's top)",
+       .set = [](Target& t, const Value& v) { t.cfg.open_boundaries[t.index].level = v.number; }},
 
       // [[body]]
       {.path = "body[].type", .type = T::String, .default_text = "required",

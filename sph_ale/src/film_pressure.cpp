@@ -46,7 +46,7 @@ FilmPressureStats apply_film_pressure(SurfaceElements& E, const std::vector<doub
     std::size_t facing = n;
     double best = s2;
     grid.for_each_near(E.x[b], [&](std::size_t c) {
-      if (E.owner_is_body[E.owner[c]] || E.area[c] <= 0.0 || !surfaces_face(E.n[c], E.n[b])) return;
+      if (E.owner_is_body[E.owner[c]] || E.open(c) || E.area[c] <= 0.0 || !surfaces_face(E.n[c], E.n[b])) return;
       const Vec3 r = E.x[c] - E.x[b];
       const double r2 = r.squaredNorm();
       // in front of b, or behind it by less than a quarter support (a resting contact

@@ -98,6 +98,11 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   std::vector<std::string> probe_cols = {"t"};
   for (const auto& p : cfg.probes) probe_cols.push_back(p.name);
   CsvSeries probes_csv(dir + "/probes.csv", probe_cols, writer);
+  // open boundaries: particles and mass passed so far (created at inflows, removed at outflows)
+  std::vector<std::string> open_cols = {"t", "particles"};
+  for (const auto& o : solver.open_boundaries())
+    for (const char* c : {"_particles", "_mass"}) open_cols.push_back(o.name + c);
+  CsvSeries open_csv(dir + "/open_boundaries.csv", open_cols, writer && !solver.open_boundaries().empty());
   PvdSeries fluid_pvd(dir, "fluid", "vtu"), walls_pvd(dir, "walls", "vtp");
   if (ext) ext->open(writer ? dir : std::string());
 
@@ -115,6 +120,12 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
     for (const Vec3& f : solver.elements().owner_forces())
       for (int d = 0; d < 3; ++d) wr.push_back(f[d]);
     walls_csv.row(wr);
+    std::vector<double> orow = {solver.time(), double(global_particles())};
+    for (const auto& o : solver.open_boundaries()) {
+      orow.push_back(double(o.particles));
+      orow.push_back(o.mass);
+    }
+    open_csv.row(orow);
     if (vtk && cfg.write_vtk) {
       const Particles all = solver.gathered_particles();  // collective under MPI
       if (writer) {
@@ -229,6 +240,21 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
                                   {"pressure_max_Pa", probe_max[k]},
                                   {"time_of_max_s", probe_tmax[k]}};
   metrics["probes"] = probes;
+  if (!solver.open_boundaries().empty()) {
+    // mass balance: final = initial + created - removed, to round-off
+    double created = 0.0, removed = 0.0;
+    nlohmann::json open = nlohmann::json::object();
+    for (const auto& o : solver.open_boundaries()) {
+      (o.inflow ? created : removed) += o.mass;
+      open[o.name] = {{"kind", o.inflow ? "inflow" : "outflow"}, {"particles", o.particles},
+                      {"mass_kg", o.mass}, {"mean_mass_rate_kg_s", solver.time() > 0 ? o.mass / solver.time() : 0.0}};
+    }
+    metrics["open_boundaries"] = open;
+    metrics["mass_initial_kg"] = initial.mass;
+    metrics["mass_final_kg"] = fin.mass;
+    metrics["open_boundary_mass_balance_error"] =
+        initial.mass > 0 ? (fin.mass - (initial.mass + created - removed)) / initial.mass : 0.0;
+  }
   if (ext) metrics.update(ext->metrics(solver));
 
   nlohmann::json summary = {

@@ -74,6 +74,7 @@ Solver::Solver(const SimConfig& config)
       }
     }
   }
+  add_open_boundaries();
   element_x0_ = elements_.x;
 
   const double support = kernel_.support();
@@ -84,6 +85,9 @@ Solver::Solver(const SimConfig& config)
 }
 
 void Solver::set_decomposition(DomainDecomposition* decomposition) {
+  if (decomposition && !config_.open_boundaries.empty())
+    throw std::invalid_argument("open boundaries ([[open_boundary]] \"" + config_.open_boundaries[0].name +
+                                "\") do not run under MPI yet: run on one rank (OpenMP threads)");
   decomp_ = decomposition;
   if (!decomp_) return;
   decomp_->keep_owned(particles_);
@@ -328,9 +332,10 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
       if (dt <= 0.0) dt = stable_dt();
       dt = std::min(dt, max_dt);
     } else {
-      // prescribed wall velocities translate the elements through the stage
+      // prescribed wall velocities translate the elements through the stage (an inflow's
+      // velocity is the fluid's: its elements stay in place)
       for (std::size_t b = 0; b < elements_.size(); ++b)
-        elements_.x[b] = element_x0_[b] + c.c_time * dt * elements_.u[b];
+        if (!elements_.open(b)) elements_.x[b] = element_x0_[b] + c.c_time * dt * elements_.u[b];
       rhs(t_stage, static_cast<int>(s), motion);
     }
     const double a0 = c.a0, a1 = c.a1;
@@ -344,9 +349,10 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
     if (motion) motion->advance_stage(static_cast<int>(s), dt);
   }
   for (std::size_t b = 0; b < elements_.size(); ++b)
-    elements_.x[b] = element_x0_[b] + dt * elements_.u[b];
+    if (!elements_.open(b)) elements_.x[b] = element_x0_[b] + dt * elements_.u[b];
   if (motion) motion->end_step(time_ + dt, dt, elements_);
   shift_particles();
+  apply_open_boundaries();
   penetrations_ += enforce_impermeability();
   time_ += dt;
   ++steps_;
@@ -374,6 +380,7 @@ std::size_t Solver::enforce_impermeability() {
     double best_d = 0.0;
     std::size_t best_b = E.size();
     element_grid_.for_each_near(P.x[i], [&](std::size_t b) {
+      if (E.kind[b] == ElementKind::Outflow) return;  // the fluid leaves through it
       const Vec3 r = P.x[i] - E.x[b];
       const double d = r.dot(E.n[b]);
       if (d >= 0.0 || d <= -support) return;

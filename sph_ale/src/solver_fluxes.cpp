@@ -201,12 +201,17 @@ void Solver::compute_fluxes() {
       const std::size_t bidx = wall_b_[k];
       const double W = wall_w_[k];
       const PrimitiveState L = wall_side_state(i, E.x[bidx]);
-      const StarState st = solve_wall_riemann(L, E.n[bidx], E.u[bidx], eos_);
+      const Vec3& nb = E.n[bidx];
+      // an outflow imposes a pressure and moves with the fluid's normal velocity there (no
+      // mass through it); walls and inflows impose their normal velocity
+      const bool outflow = E.kind[bidx] == ElementKind::Outflow;
+      const StarState st = outflow ? solve_pressure_riemann(L, nb, E.imposed_pressure[bidx])
+                                   : solve_wall_riemann(L, nb, E.u[bidx], eos_);
       // a wall pushes but does not pull: below wall_min_pressure the fluid separates
-      const double pstar = std::max(st.p, pmin);
+      const double pstar = outflow ? st.p : std::max(st.p, pmin);
       wall_pstar_[k] = pstar;
-      dmom_wall += 2.0 * E.area[bidx] * W * pstar * E.n[bidx];
-      dw -= E.area[bidx] * (E.u[bidx] - P.u0[i]).dot(E.n[bidx]) * W;
+      dmom_wall += 2.0 * E.area[bidx] * W * pstar * nb;
+      dw -= E.area[bidx] * (outflow ? st.un - P.u0[i].dot(nb) : (E.u[bidx] - P.u0[i]).dot(nb)) * W;
     }
     P.dm_dt[i] = dm;
     P.dmom_dt[i] = wall_renorm_[i] * (dmom + wi * dmom_wall) + wall_surface_force_[i] + P.m[i] * g;

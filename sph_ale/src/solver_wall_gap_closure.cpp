@@ -26,6 +26,7 @@ void Solver::apply_wall_gap_closure() {
       const double r2 = (elements_.x[wall_b_[k]] - P.x[i]).squaredNorm();
       if (r2 < best) { best = r2; nearest = wall_b_[k]; }
     }
+    if (elements_.open(nearest)) continue;  // fluid enters or leaves there: no gap to close
     const Vec3& n_near = elements_.n[nearest];
     bool film = false;  // between two solids: the film pressure's business
     for (std::size_t k = k0; k < k1 && !film; ++k) {

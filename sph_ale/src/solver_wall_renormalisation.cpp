@@ -182,7 +182,7 @@ void Solver::compute_wall_factors() {
       double best_dot;
       const WallPlane& plane = planes[nearest_cluster(elements_.n[b], best_dot)];
       const std::size_t owner = static_cast<std::size_t>(elements_.owner[b]);
-      mirror = owner < elements_.owner_is_body.size() && !elements_.owner_is_body[owner] &&
+      mirror = owner < elements_.owner_is_body.size() && !elements_.owner_is_body[owner] && !elements_.open(b) &&
                std::abs((elements_.x[b] - plane.point).dot(plane.normal)) <= 0.05 * config_.dx;
     }
     if (mirror) {

@@ -9,6 +9,8 @@ int divisions(double length, double dx) {
   return std::max(1, static_cast<int>(std::lround(length / dx)));
 }
 
+}  // namespace
+
 void add_rectangle(SurfaceElements& el, int owner, const Vec3& origin, const Vec3& e1,
                    const Vec3& e2, const Vec3& normal, double dx, const Vec3& velocity) {
   const int n1 = divisions(e1.norm(), dx);
@@ -18,7 +20,6 @@ void add_rectangle(SurfaceElements& el, int owner, const Vec3& origin, const Vec
     for (int j = 0; j < n2; ++j)
       el.add(origin + (i + 0.5) / n1 * e1 + (j + 0.5) / n2 * e2, normal, a, velocity, owner);
 }
-}  // namespace
 
 void add_segment(SurfaceElements& el, int owner, const Vec3& a, const Vec3& b,
                  const Vec3& normal, double dx, const Vec3& velocity) {

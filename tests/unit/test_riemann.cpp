@@ -460,4 +460,28 @@ TEST(WallRiemann, SlipVelocityAndPairEquivalence) {
   EXPECT_NEAR(pair.un, -s.un, 1e-13);
 }
 
+// Outflow elements (solver_open_boundaries.cpp) impose a pressure instead of a velocity:
+// the same acoustic relation p* - p_L = rho_L c_L (u*_n - u_L.n) solved for u*_n. It must
+// invert the wall problem exactly, keep the fluid's tangential velocity, and draw fluid out
+// (u*_n below u_L.n, n into the fluid) where the imposed pressure is below the fluid's.
+TEST(PressureRiemann, InvertsTheWallProblemAndDrawsFluidOut) {
+  const TaitEOS eos = make_eos(20.0);
+  for (double rho : {998.0, 1000.0, 1004.0})
+    for (double a : {-0.7, 0.0, 0.05, 1.3}) {
+      const WallSetup w = wall_setup(eos, rho, a);
+      const StarState wall = sph_ale::solve_wall_riemann(w.fluid, w.n, w.u_wall, eos);
+      const StarState open = sph_ale::solve_pressure_riemann(w.fluid, w.n, wall.p);
+      EXPECT_EQ(open.p, wall.p);
+      EXPECT_NEAR(open.un, w.u_wall.dot(w.n), 1e-13);
+      EXPECT_NEAR(open.rho, wall.rho, 1e-12 * rho);
+      const Vec3 ut_fluid = w.fluid.u - w.fluid.u.dot(w.n) * w.n;
+      EXPECT_LT(((open.u - open.u.dot(w.n) * w.n) - ut_fluid).norm(), 1e-13);
+      EXPECT_NEAR(open.u.dot(w.n), open.un, 1e-13);
+      const double un_fluid = w.fluid.u.dot(w.n);
+      EXPECT_LT(sph_ale::solve_pressure_riemann(w.fluid, w.n, w.fluid.p - 100.0).un, un_fluid);
+      EXPECT_GT(sph_ale::solve_pressure_riemann(w.fluid, w.n, w.fluid.p + 100.0).un, un_fluid);
+      EXPECT_NEAR(sph_ale::solve_pressure_riemann(w.fluid, w.n, w.fluid.p).un, un_fluid, 1e-14);
+    }
+}
+
 }  // namespace

@@ -35,6 +35,27 @@ struct WallSpec {
   Vec3 velocity = Vec3::Zero();     // prescribed rigid translation velocity, m/s
 };
 
+// An open boundary (DESIGN.md 3; sph_ale/src/solver_open_boundaries.cpp): a flat
+// axis-aligned rectangle (a segment in 2D) of surface elements through which fluid enters
+// or leaves. Inflow: the elements impose the normal velocity `speed` (the partial Riemann
+// problem of a wall moving at that speed, which stays in place) and a particle is created
+// dx/2 in front of an element wherever no particle lies within dx of that point; the new
+// particle carries the hydrostatic pressure below `level`. Outflow: the elements impose
+// the hydrostatic pressure rho0 |g| (level - height), zero above the level, and particles
+// that pass behind the plane are removed.
+struct OpenBoundarySpec {
+  enum class Kind { Inflow, Outflow };
+  Kind kind = Kind::Inflow;
+  std::string name;
+  Vec3 min = Vec3::Zero();   // corners; min[axis] == max[axis]
+  Vec3 max = Vec3::Zero();
+  int axis = 0;              // the plane's normal axis (0 x, 1 y, 2 z)
+  double side = 1.0;         // normal into the fluid: side * e_axis
+  double speed = 0.0;        // inflow: velocity along the normal into the fluid, m/s (> 0)
+  double level = 0.0;        // height (along -g) of the free surface of the imposed pressure, m
+  Vec3 normal() const { Vec3 n = Vec3::Zero(); n[axis] = side; return n; }
+};
+
 // A pressure probe: pressure interpolated at a point (Shepard-normalised kernel sum).
 struct ProbeSpec {
   std::string name;
@@ -99,6 +120,7 @@ struct SimConfig {
   std::vector<FluidBlockSpec> blocks;
   std::vector<WallSpec> walls;
   std::vector<ProbeSpec> probes;
+  std::vector<OpenBoundarySpec> open_boundaries;
 
   double h() const { return h_over_dx * dx; }
 };

@@ -78,4 +78,18 @@ inline StarState solve_wall_riemann(const PrimitiveState& L, const Vec3& n,
   return s;
 }
 
+// Partial Riemann problem at an element that imposes a pressure p_b (an outflow): the
+// acoustic wave into the fluid along n (into the fluid) gives
+//   p* = p_b,  u*_n = u_L.n + (p_b - p_L) / (rho_L c_L),
+// the tangential velocity is the fluid's. The element then moves with u*_n (no mass flux
+// through it, DESIGN.md 3): the fluid leaves through the plane with its particles.
+inline StarState solve_pressure_riemann(const PrimitiveState& L, const Vec3& n, double p_b) {
+  StarState s;
+  s.p = p_b;
+  s.un = L.u.dot(n) + (p_b - L.p) / (L.rho * L.c);
+  s.rho = L.rho + (p_b - L.p) / (L.c * L.c);
+  s.u = L.u + (s.un - L.u.dot(n)) * n;
+  return s;
+}
+
 }  // namespace sph_ale

@@ -65,6 +65,15 @@ struct FluidTotals {
 
 class DomainDecomposition;
 
+// What an open boundary has passed so far (solver_open_boundaries.cpp): particles and mass
+// created at an inflow, or removed behind an outflow, since the start.
+struct OpenBoundaryTotals {
+  std::string name;
+  bool inflow = true;
+  std::size_t particles = 0;
+  double mass = 0.0;  // kg (kg/m in 2D)
+};
+
 class Solver {
  public:
   explicit Solver(const SimConfig& config);
@@ -105,6 +114,8 @@ class Solver {
 
   double time() const { return time_; }
   std::size_t steps() const { return steps_; }
+  // One entry per [[open_boundary]], in the configuration's order.
+  const std::vector<OpenBoundaryTotals>& open_boundaries() const { return open_totals_; }
 
   // Evaluates the right-hand side at the current state (fills derived fields, element
   // pressures and loads) without advancing; used at start-up and for diagnostics.
@@ -158,6 +169,8 @@ class Solver {
     return std::abs(dp) > p_spread_[i] ? std::copysign(p_spread_[i], dp) : dp;
   }
   void compute_wall_factors();
+  void add_open_boundaries();
+  void apply_open_boundaries();
   void apply_wall_gap_closure();
   void shift_particles();
   std::size_t enforce_impermeability();
@@ -217,6 +230,8 @@ class Solver {
   std::vector<double> element_load_pressure_;  // pressure of each element's fluid load
   FilmPressureStats film_;
   FilmPressureWorkspace film_work_;
+  std::vector<OpenBoundaryTotals> open_totals_;
+  std::vector<std::size_t> open_first_, open_end_;  // each open boundary's elements
 
   DomainDecomposition* decomp_ = nullptr;
   ElementReduction element_reduction_;

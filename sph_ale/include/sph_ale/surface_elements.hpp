@@ -14,6 +14,11 @@
 
 namespace sph_ale {
 
+// What an element imposes on the fluid: a wall (its velocity, no mass through it), an
+// inflow (a normal velocity, the element stays in place) or an outflow (a pressure;
+// particles pass through it). Open boundaries: solver_open_boundaries.cpp.
+enum class ElementKind : unsigned char { Wall = 0, Inflow = 1, Outflow = 2 };
+
 struct SurfaceElements {
   std::vector<Vec3> x;         // centre, m
   std::vector<Vec3> n;         // unit normal into the fluid
@@ -26,6 +31,8 @@ struct SurfaceElements {
   // pressure a sensor reads (P_b of eq. 4 carries the kernel-sum error, ~2 % here, but
   // keeps the exchanged momentum exact, so forces use P_b).
   std::vector<double> pressure_shepard;
+  std::vector<ElementKind> kind;           // wall, inflow or outflow
+  std::vector<double> imposed_pressure;    // outflow: the pressure the element imposes, Pa
 
   std::vector<std::string> owner_names;
   std::vector<char> owner_is_body;  // a body's (coupling layer) or a wall's elements
@@ -43,7 +50,12 @@ struct SurfaceElements {
     u.push_back(velocity); owner.push_back(who); pressure.push_back(0.0);
     pressure_shepard.push_back(0.0);
     force.push_back(Vec3::Zero());
+    kind.push_back(ElementKind::Wall);
+    imposed_pressure.push_back(0.0);
   }
+
+  // an element of an open boundary (inflow or outflow): fixed in place whatever its velocity
+  bool open(std::size_t b) const { return kind[b] != ElementKind::Wall; }
 
   // Total load on each owner.
   std::vector<Vec3> owner_forces() const {

@@ -13,6 +13,10 @@ namespace sph_ale {
 void add_segment(SurfaceElements& el, int owner, const Vec3& a, const Vec3& b,
                  const Vec3& normal, double dx, const Vec3& velocity);
 
+// Parallelogram origin + s e1 + t e2 (s, t in [0, 1]) in 3D, n1 x n2 elements of size about dx.
+void add_rectangle(SurfaceElements& el, int owner, const Vec3& origin, const Vec3& e1,
+                   const Vec3& e2, const Vec3& normal, double dx, const Vec3& velocity);
+
 // Axis-aligned box. open_faces (size 6 or empty) marks faces -x,+x,-y,+y,-z,+z without
 // elements. fluid_inside: normals point into the box (a tank), else out of it (obstacle).
 void add_box(SurfaceElements& el, int owner, int dimension, const Vec3& lo, const Vec3& hi,

@@ -1,0 +1,114 @@
+// Solver: open boundaries (DESIGN.md 3), surface elements through which fluid enters or
+// leaves, with particles created and removed there. Model:
+//   inflow, normal n into the fluid, speed U: each element imposes u*_n = U through the
+//     partial Riemann problem of a wall moving at U n that stays in place,
+//       p* = p_L + rho_L c_L (U - u_L.n),   no mass through the element (u0_b = U n);
+//     after each step a particle is created at x_b + (dx/2) n wherever no particle lies
+//     within dx of that point (moved on by the distance its nearest neighbour has passed dx,
+//     at most dx/4, so that rows keep the spacing dx): volume s_b dx, velocity U n, density rho(p) of the
+//     hydrostatic pressure p = rho0 |g| (level - height) (Tait inverse, eos.hpp). On a
+//     lattice moving at U this adds one row each dx / U, a mass flux rho U per unit area.
+//   outflow: each element imposes the hydrostatic pressure of a free surface at `level`,
+//       p* = p_b = rho0 |g| max(level - height, 0),  u*_n = u_L.n + (p_b - p_L) / (rho_L c_L)
+//     (riemann.hpp, solve_pressure_riemann) and moves with u*_n, so no mass crosses it in the
+//     flux; the particles leave through the plane and are removed once behind it (within the
+//     rectangle widened by a kernel support).
+// Both complete the kernel support at the plane as a wall does (consistency factors and
+// renormalisation, solver_wall_renormalisation.cpp), without mirror images, film pressure,
+// gap closure or (outflow) the anti-tunnelling reflection. Mass changes only by the
+// particles created and removed (tests/python/test_open_channel.py checks the balance).
+// The elements are those of Marongiu et al. 2010 (SPH-ALE boundary elements); particles are
+// created and removed as in the buffer-zone methods (Lastiwka et al. 2009), here without
+// buffer particles: the elements complete the kernel support.
+#include <algorithm>
+#include <cmath>
+
+#include "sph_ale/solver.hpp"
+#include "sph_ale/wall_geometry.hpp"
+
+namespace sph_ale {
+
+void Solver::add_open_boundaries() {
+  const double g = config_.gravity.norm();
+  const Vec3 up = g > 0.0 ? Vec3(-config_.gravity / g) : Vec3::Zero();
+  for (const OpenBoundarySpec& o : config_.open_boundaries) {
+    const bool inflow = o.kind == OpenBoundarySpec::Kind::Inflow;
+    const int owner = elements_.add_owner(o.name);
+    const std::size_t first = elements_.size();
+    const Vec3 n = o.normal();
+    const Vec3 velocity = inflow ? Vec3(o.speed * n) : Vec3::Zero();
+    if (config_.dimension == 2) {
+      add_segment(elements_, owner, o.min, o.max, n, config_.dx, velocity);
+    } else {
+      const int a1 = (o.axis + 1) % 3, a2 = (o.axis + 2) % 3;
+      Vec3 e1 = Vec3::Zero(), e2 = Vec3::Zero();
+      e1[a1] = o.max[a1] - o.min[a1];
+      e2[a2] = o.max[a2] - o.min[a2];
+      add_rectangle(elements_, owner, o.min, e1, e2, n, config_.dx, velocity);
+    }
+    for (std::size_t b = first; b < elements_.size(); ++b) {
+      elements_.kind[b] = inflow ? ElementKind::Inflow : ElementKind::Outflow;
+      if (!inflow) elements_.imposed_pressure[b] = config_.rho0 * g * std::max(o.level - elements_.x[b].dot(up), 0.0);
+    }
+    open_first_.push_back(first);
+    open_end_.push_back(elements_.size());
+    open_totals_.push_back({o.name, inflow, 0, 0.0});
+  }
+}
+
+void Solver::apply_open_boundaries() {
+  const std::vector<OpenBoundarySpec>& specs = config_.open_boundaries;
+  if (specs.empty()) return;
+  Particles& P = particles_;
+  const double support = kernel_.support();
+  const int dim = config_.dimension;
+
+  // outflows: particles behind the plane leave the fluid
+  auto behind = [&](const OpenBoundarySpec& o, const Vec3& x) {
+    if (o.side * (x[o.axis] - o.min[o.axis]) >= 0.0) return false;
+    for (int d = 0; d < dim; ++d)
+      if (d != o.axis && (x[d] < o.min[d] - support || x[d] > o.max[d] + support)) return false;
+    return true;
+  };
+  P.remove_unless([&](std::size_t i) {
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      if (specs[k].kind != OpenBoundarySpec::Kind::Outflow || !behind(specs[k], P.x[i])) continue;
+      ++open_totals_[k].particles;
+      open_totals_[k].mass += P.m[i];
+      return false;
+    }
+    return true;
+  });
+
+  // inflows: a particle dx/2 in front of each element with no particle within dx of it
+  bool any_inflow = false;
+  for (const OpenBoundarySpec& o : specs) any_inflow = any_inflow || o.kind == OpenBoundarySpec::Kind::Inflow;
+  if (!any_inflow) return;
+  particle_grid_.build(P.x);  // the positions at the end of the step (rebuilt each stage anyway)
+  const double dx = config_.dx, r2 = dx * dx, reach2 = 2.25 * dx * dx;
+  const double g = config_.gravity.norm();
+  const Vec3 up = g > 0.0 ? Vec3(-config_.gravity / g) : Vec3::Zero();
+  const SurfaceElements& E = elements_;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const OpenBoundarySpec& o = specs[k];
+    if (o.kind != OpenBoundarySpec::Kind::Inflow) continue;
+    for (std::size_t b = open_first_[k]; b < open_end_[k]; ++b) {
+      const Vec3 slot = E.x[b] + 0.5 * dx * E.n[b];
+      double nearest2 = reach2;
+      particle_grid_.for_each_within(slot, reach2, [&](std::size_t, const Vec3&, double d2) { nearest2 = std::min(nearest2, d2); });
+      if (nearest2 < r2) continue;
+      // dx behind the nearest particle (it passed dx by at most one step's travel), so the
+      // rows keep the spacing dx and the mass flux its value rho U
+      const double lag = std::min(std::sqrt(nearest2) - dx, 0.25 * dx);
+      const Vec3 q = slot + lag * E.n[b];
+      const double p = config_.rho0 * g * std::max(o.level - q.dot(up), 0.0);
+      const double volume = E.area[b] * dx;  // s_b dx: area x dx in 3D, length x dx in 2D
+      const double mass = eos_.density(p) * volume;
+      P.add(q, volume, mass, E.u[b]);
+      ++open_totals_[k].particles;
+      open_totals_[k].mass += mass;
+    }
+  }
+}
+
+}  // namespace sph_ale

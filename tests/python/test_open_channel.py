@@ -1,0 +1,168 @@
+"""Open boundaries (DESIGN.md 3; sph_ale/src/solver_open_boundaries.cpp): uniform flow in a
+2D open channel, examples/open_channel/channel.toml (depth H = 0.4 m, U = 0.5 m/s, bed 2 m
+long, frictionless, dx = 0.02 m, 8 s: four flushes of the channel).
+
+The inviscid steady state is the uniform state itself, so the references are exact: depth H,
+velocity U, bed pressure rho0 g H, mass flux rho0 U H = 200 kg/(m s). Means are taken over
+4-8 s, one period of the channel's slowest standing wave (4 L / sqrt(g H) = 4.0 s: the
+inflow imposes a velocity, the outflow a pressure, and both reflect it), which the start
+leaves at an amplitude of ~1.5 % in depth and ~3.5 % in velocity (measured 2026-12-17).
+"""
+import os
+import shutil
+import subprocess
+
+import pytest
+
+from sph_post.open_channel import analyse_channel
+
+H, U = 0.4, 0.5
+
+
+@pytest.fixture(scope="module")
+def channel(run_scene, repo_root, tmp_path_factory):
+    out = tmp_path_factory.mktemp("open_channel")
+    _, summary = run_scene(repo_root / "examples/open_channel/channel.toml", out,
+                           sets=["output.progress=false"])
+    assert summary["status"] == "completed"
+    return analyse_channel(out, H, U), summary
+
+
+def test_mass_changes_only_by_the_particles_created_and_removed(channel):
+    r, summary = channel
+    # final = initial + created - removed, to round-off (no mass crosses an element)
+    assert abs(r["mass_balance_error"]) < 1e-10, r["mass_balance_error"]
+    ob = summary["metrics"]["open_boundaries"]
+    assert ob["inlet"]["kind"] == "inflow" and ob["outlet"]["kind"] == "outflow"
+    # one row of 20 particles each dx / U = 0.04 s: 4000 in 8 s (measured 4000)
+    assert abs(ob["inlet"]["particles"] - 4000) <= 20, ob
+
+
+def test_mass_fluxes_match_rho_u_h(channel):
+    r, _ = channel
+    # measured +0.7 % in (+0.5 % of it the hydrostatic compression at c0 = 20 m/s), -0.5 % out
+    assert abs(r["rate_in_rel"]) < 0.01, r["rate_in"]
+    assert abs(r["rate_out_rel"]) < 0.02, r["rate_out"]
+    # the particle count stays within 2 % of the initial 2000 (measured -1.25 / +0.8 %)
+    assert -0.02 < r["particles_min_rel"] and r["particles_max_rel"] < 0.02, r
+
+
+def test_depth_velocity_and_pressure_stay_uniform(channel):
+    r, _ = channel
+    # means over 4-8 s: depth -0.48 %, velocity -1.05 %, bed pressure -0.59 % (measured)
+    assert abs(r["depth_mean_rel"]) < 0.01, r["depth_mean"]
+    assert abs(r["velocity_mean_rel"]) < 0.02, r["velocity_mean"]
+    assert abs(r["bed_pressure_rel"]) < 0.01, r["bed_pressure"]
+    # every frame: depth within 1.6 %, velocity within 3.4 % (the standing wave)
+    assert r["depth_max_rel"] < 0.03, r["depth_max_rel"]
+    assert r["velocity_max_rel"] < 0.05, r["velocity_max_rel"]
+
+
+def test_open_boundaries_3d_run_and_balance_mass(run_scene, repo_root, tmp_path):
+    """The same channel in 3D, coarse and short: 0.4 m wide between two side walls."""
+    scene = tmp_path / "channel3d.toml"
+    scene.write_text("""
+dimension = 3
+[domain]
+min = [-0.1, -0.1, -0.1]
+max = [1.1, 0.5, 0.6]
+[fluid]
+c0 = 20.0
+[numerics]
+dx = 0.05
+t_end = 0.6
+[output]
+interval = 0.1
+progress = false
+vtk = false
+[[fluid_block]]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 0.4, 0.3]
+velocity = [0.5, 0.0, 0.0]
+[[wall]]
+name = "channel"
+type = "box"
+min = [0.0, 0.0, 0.0]
+max = [1.0, 0.4, 0.5]
+open_faces = ["-x", "+x", "+z"]
+[[open_boundary]]
+name = "inlet"
+type = "inflow"
+min = [0.0, 0.0, 0.0]
+max = [0.0, 0.4, 0.3]
+normal = "+x"
+speed = 0.5
+[[open_boundary]]
+name = "outlet"
+type = "outflow"
+min = [1.0, 0.0, 0.0]
+max = [1.0, 0.4, 0.5]
+normal = "-x"
+level = 0.3
+""")
+    _, s = run_scene(scene, tmp_path / "out", sets=[])
+    m = s["metrics"]
+    assert s["status"] == "completed"
+    assert abs(m["open_boundary_mass_balance_error"]) < 1e-10
+    # 8 x 6 slots, one row each dx / U = 0.1 s: 6 rows by 0.6 s (the first at 0.1 s)
+    assert abs(m["open_boundaries"]["inlet"]["particles"] - 6 * 48) <= 48, m["open_boundaries"]
+    assert abs(m["mass_relative_change"]) < 0.05, m["mass_relative_change"]
+
+
+BASE = """
+dimension = 2
+[domain]
+min = [-0.1, -0.1]
+max = [2.1, 1.0]
+[fluid]
+c0 = 20.0
+[numerics]
+dx = 0.05
+t_end = 0.01
+[output]
+progress = false
+[[fluid_block]]
+min = [0.0, 0.0]
+max = [2.0, 0.4]
+[[open_boundary]]
+name = "outlet"
+type = "outflow"
+min = [2.0, 0.0]
+max = [2.0, 0.9]
+normal = "-x"
+level = 0.4
+"""
+
+
+@pytest.mark.parametrize("edit,needle", [
+    (("max = [2.0, 0.9]", "max = [2.1, 0.9]"), "open_boundary[0].max"),       # not flat
+    (('normal = "-x"', 'normal = "-z"'), "open_boundary[0].normal"),         # z in 2D
+    (('normal = "-x"', 'normal = "left"'), "left"),                           # no such normal
+    (("level = 0.4", ""), "open_boundary[0].level"),                          # outflow without level
+    (('type = "outflow"', 'type = "inflow"'), "speed"),                       # inflow without speed
+    (("max = [2.0, 0.9]", "max = [2.0, 1.5]"), "open_boundary[0].max"),       # outside the domain
+])
+def test_bad_open_boundary_is_refused(tmp_path, sph_ale_exe, edit, needle):
+    scene = tmp_path / "bad.toml"
+    scene.write_text(BASE.replace(*edit))
+    out = tmp_path / "out"
+    cp = subprocess.run([str(sph_ale_exe), "run", str(scene), "--out", str(out)],
+                        capture_output=True, text=True, timeout=60)
+    assert cp.returncode > 0, cp.stdout + cp.stderr
+    last = [ln for ln in cp.stderr.splitlines() if ln.strip()][-1]
+    assert last.startswith("error:") and needle in last, cp.stderr
+    assert not (out / "summary.json").exists()
+
+
+def test_open_boundaries_refused_under_mpi(tmp_path, sph_ale_exe):
+    exe = shutil.which("mpirun")
+    if exe is None:
+        pytest.fail("mpirun not found: scripts/setup.sh installs openmpi-bin", pytrace=False)
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    scene = tmp_path / "ok.toml"
+    scene.write_text(BASE)
+    cp = subprocess.run([exe, "-np", "2", str(sph_ale_exe), "run", str(scene), "--out", str(tmp_path / "out")],
+                        capture_output=True, text=True, timeout=120, env=env)
+    assert cp.returncode != 0
+    assert "do not run under MPI" in cp.stderr, cp.stderr
