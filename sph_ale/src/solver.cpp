@@ -352,8 +352,8 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
     if (!elements_.open(b)) elements_.x[b] = element_x0_[b] + dt * elements_.u[b];
   if (motion) motion->end_step(time_ + dt, dt, elements_);
   shift_particles();
-  apply_open_boundaries();
   penetrations_ += enforce_impermeability();
+  apply_open_boundaries();  // after enforce_impermeability, which rebuilds the element grid
   time_ += dt;
   ++steps_;
   return dt;

@@ -13,6 +13,7 @@
 //     (riemann.hpp, solve_pressure_riemann) and moves with u*_n, so no mass crosses it in the
 //     flux; the particles leave through the plane and are removed once behind it (within the
 //     rectangle widened by a kernel support).
+// No particle is created inside a body or within dx/2 of its surface.
 // Both complete the kernel support at the plane as a wall does (consistency factors and
 // renormalisation, solver_wall_renormalisation.cpp), without mirror images, film pressure,
 // gap closure or (outflow) the anti-tunnelling reflection. Mass changes only by the
@@ -89,6 +90,21 @@ void Solver::apply_open_boundaries() {
   const double g = config_.gravity.norm();
   const Vec3 up = g > 0.0 ? Vec3(-config_.gravity / g) : Vec3::Zero();
   const SurfaceElements& E = elements_;
+  // a body over the inflow: no particle inside it or closer than dx/2 to its surface
+  // (element_grid_ holds the elements' end-of-step positions: enforce_impermeability)
+  const double half = dim == 2 ? 0.5 : 0.5 * std::sqrt(2.0);
+  auto inside_or_beside_body = [&](const Vec3& q) {
+    bool hit = false;
+    element_grid_.for_each_near(q, [&](std::size_t c) {
+      const std::size_t owner = static_cast<std::size_t>(E.owner[c]);
+      if (hit || E.open(c) || owner >= E.owner_is_body.size() || !E.owner_is_body[owner]) return;
+      const Vec3 r = q - E.x[c];
+      const double d = r.dot(E.n[c]);
+      const double size = dim == 2 ? E.area[c] : std::sqrt(E.area[c]);
+      hit = d < 0.5 * dx && d > -support && (r - d * E.n[c]).norm() <= half * size + 0.5 * dx;
+    });
+    return hit;
+  };
   for (std::size_t k = 0; k < specs.size(); ++k) {
     const OpenBoundarySpec& o = specs[k];
     if (o.kind != OpenBoundarySpec::Kind::Inflow) continue;
@@ -96,7 +112,7 @@ void Solver::apply_open_boundaries() {
       const Vec3 slot = E.x[b] + 0.5 * dx * E.n[b];
       double nearest2 = reach2;
       particle_grid_.for_each_within(slot, reach2, [&](std::size_t, const Vec3&, double d2) { nearest2 = std::min(nearest2, d2); });
-      if (nearest2 < r2) continue;
+      if (nearest2 < r2 || inside_or_beside_body(slot)) continue;
       // dx behind the nearest particle (it passed dx by at most one step's travel), so the
       // rows keep the spacing dx and the mass flux its value rho U
       const double lag = std::min(std::sqrt(nearest2) - dx, 0.25 * dx);

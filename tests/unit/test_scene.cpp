@@ -358,6 +358,7 @@ TEST(Scene, SchemaDefaultsMatchConfigDefaults) {
       continue;
     }
     if (k.section() == "body") continue;  // stl/box-only body keys and required ones
+    if (k.section() == "open_boundary") continue;  // every entry needs its required keys: below
     if (k.required || d == "zero" || d.find(" in ") != std::string_view::npos ||
         d.find('<') != std::string_view::npos)
       continue;  // not a TOML value
@@ -376,6 +377,45 @@ TEST(Scene, SchemaDefaultsMatchConfigDefaults) {
   EXPECT_EQ(parse(kMinimal3D).gravity, Vec3(0, 0, -9.81));
   EXPECT_EQ(parse(kMinimal2D).gravity, Vec3(0, -9.81, 0));
   EXPECT_EQ(parse(kMinimal2D + kBoxWall, {"wall.0.name=\"wall0\""}).walls[0].name, "wall0");
+}
+
+// [[open_boundary]]: keys, the documented defaults (name open<i>, an inflow's level = the
+// top of its rectangle along -g) and the checks of validate().
+TEST(Scene, OpenBoundaryKeysAndDefaults) {
+  const std::string inflow =
+      "[[open_boundary]]\ntype = \"inflow\"\nmin = [0, 0]\nmax = [0, 0.4]\nnormal = \"+x\"\nspeed = 0.5\n";
+  const std::string outflow =
+      "[[open_boundary]]\nname = \"out\"\ntype = \"outflow\"\nmin = [1.5, 0]\nmax = [1.5, 0.9]\nnormal = \"-x\"\nlevel = 0.4\n";
+  const SimConfig c = parse(kMinimal2D + inflow + outflow);
+  ASSERT_EQ(c.open_boundaries.size(), 2u);
+  const auto& in = c.open_boundaries[0];
+  const auto& out = c.open_boundaries[1];
+  EXPECT_EQ(in.kind, sph_ale::OpenBoundarySpec::Kind::Inflow);
+  EXPECT_EQ(in.name, "open0");
+  EXPECT_EQ(in.axis, 0);
+  EXPECT_EQ(in.side, 1.0);
+  EXPECT_EQ(in.speed, 0.5);
+  EXPECT_DOUBLE_EQ(in.level, 0.4);  // default: the top
+  EXPECT_EQ(out.kind, sph_ale::OpenBoundarySpec::Kind::Outflow);
+  EXPECT_EQ(out.side, -1.0);
+  EXPECT_EQ(out.level, 0.4);
+  EXPECT_EQ(out.normal(), Vec3(-1, 0, 0));
+  // an explicit inflow level is kept
+  EXPECT_EQ(parse(kMinimal2D + inflow, {"open_boundary.0.level=0.3"}).open_boundaries[0].level, 0.3);
+  // checks: each names the key
+  auto message = [&](const std::string& text, const std::vector<std::string>& sets = {}) {
+    try {
+      parse(text, sets);
+    } catch (const sph_ale::scene::SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(kMinimal2D + inflow, {"open_boundary.0.max=[0.1,0.4]"}).find("open_boundary[0].max"), std::string::npos);
+  EXPECT_NE(message(kMinimal2D + inflow, {"open_boundary.0.speed=0"}).find("open_boundary.0.speed"), std::string::npos);
+  EXPECT_NE(message(kMinimal2D + outflow, {"open_boundary.0.normal=\"+z\""}).find("open_boundary[0].normal"), std::string::npos);
+  EXPECT_NE(message(kMinimal2D + outflow + outflow).find("duplicate name"), std::string::npos);
+  EXPECT_NE(message(kMinimal2D + kBoxWall + inflow, {"wall.0.name=\"open0\""}).find("duplicate name"), std::string::npos);
 }
 
 TEST(Scene, StlPathRelativeToSceneFile) {
