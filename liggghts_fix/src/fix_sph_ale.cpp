@@ -168,9 +168,6 @@ sph_ale::SimConfig FixSphAle::fluid_config() {
   } catch (const std::exception& e) {
     fail(e.what());
   }
-  if (!scene.open_boundaries.empty())
-    fail("the scene has [[open_boundary]] entries (\"" + scene.open_boundaries[0].name +
-         "\"); open boundaries run in the standalone sph-ale only, not yet through the fix");
   if (!scene.bodies.bodies.empty())
     fail("the scene has [[body]] entries; with LIGGGHTS the bodies are the atoms of "
          "the fix's group");
@@ -660,6 +657,7 @@ void FixSphAle::write_summary() const {
   MPI_Allreduce(MPI_IN_PLACE, wall_force.data(), static_cast<int>(wall_force.size()), MPI_DOUBLE, MPI_SUM, world);
   MPI_Allreduce(MPI_IN_PLACE, &penetration_depth, 1, MPI_DOUBLE, MPI_MAX, world);
   MPI_Allreduce(MPI_IN_PLACE, counts, 3, MPI_LONG_LONG, MPI_SUM, world);
+  const std::vector<sph_ale::OpenBoundaryTotals> open = solver_->open_boundary_totals();  // collective
   if (comm->me != 0) return;
 
   sort_rows(body_rows, 8);
@@ -679,6 +677,9 @@ void FixSphAle::write_summary() const {
     for (int d = 0; d < dim_; ++d) fj.push_back(wall_force[3 * k + d]);
     walls[E.owner_names[k]] = {{"force_N", fj}};
   }
+  nlohmann::json open_json = nlohmann::json::object();  // [[open_boundary]] entries of the scene
+  for (const auto& o : open)
+    open_json[o.name] = {{"kind", o.inflow ? "inflow" : "outflow"}, {"particles", o.particles}, {"mass_kg", o.mass}};
   const double psteps = double(counts[0]) * double(solver_->steps());
   nlohmann::json summary = {
       {"scene", settings_.scene_file.empty() ? "fix sph/ale" : settings_.scene_file},
@@ -710,6 +711,7 @@ void FixSphAle::write_summary() const {
         {"wall_penetrations", counts[2]},
         {"wall_penetration_max_depth_m", penetration_depth},
         {"walls", walls},
+        {"open_boundaries", open_json},
         {"bodies", bodies}}},
   };
   const std::string path = config_.out_dir + "/summary.json";

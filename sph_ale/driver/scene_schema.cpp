@@ -68,7 +68,7 @@ const std::vector<SectionSpec>& sections() {
        .discriminator = "type",
        .description = "zero or more; an inflow or outflow: a flat axis-aligned rectangle (segment "
                       "in 2D) of surface elements; particles are created at an inflow and removed "
-                      "behind an outflow (serial and OpenMP runs; not under MPI yet)",
+                      "behind an outflow",
        .resize = [](Scene& c, std::size_t n) { c.open_boundaries.resize(n); }},
       {.name = "probe",
        .array = true,

@@ -121,7 +121,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       for (int d = 0; d < 3; ++d) wr.push_back(f[d]);
     walls_csv.row(wr);
     std::vector<double> orow = {solver.time(), double(global_particles())};
-    for (const auto& o : solver.open_boundaries()) {
+    for (const auto& o : solver.open_boundary_totals()) {  // collective under MPI
       orow.push_back(double(o.particles));
       orow.push_back(o.mass);
     }
@@ -244,7 +244,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
     // mass balance: final = initial + created - removed, to round-off
     double created = 0.0, removed = 0.0;
     nlohmann::json open = nlohmann::json::object();
-    for (const auto& o : solver.open_boundaries()) {
+    for (const auto& o : solver.open_boundary_totals()) {
       (o.inflow ? created : removed) += o.mass;
       open[o.name] = {{"kind", o.inflow ? "inflow" : "outflow"}, {"particles", o.particles},
                       {"mass_kg", o.mass}, {"mean_mass_rate_kg_s", solver.time() > 0 ? o.mass / solver.time() : 0.0}};

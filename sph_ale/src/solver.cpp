@@ -85,9 +85,6 @@ Solver::Solver(const SimConfig& config)
 }
 
 void Solver::set_decomposition(DomainDecomposition* decomposition) {
-  if (decomposition && !config_.open_boundaries.empty())
-    throw std::invalid_argument("open boundaries ([[open_boundary]] \"" + config_.open_boundaries[0].name +
-                                "\") do not run under MPI yet: run on one rank (OpenMP threads)");
   decomp_ = decomposition;
   if (!decomp_) return;
   decomp_->keep_owned(particles_);

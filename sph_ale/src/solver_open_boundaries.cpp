@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sph_ale/domain_decomposition.hpp"
 #include "sph_ale/solver.hpp"
 #include "sph_ale/wall_geometry.hpp"
 
@@ -63,6 +64,9 @@ void Solver::apply_open_boundaries() {
   Particles& P = particles_;
   const double support = kernel_.support();
   const int dim = config_.dimension;
+  // under a decomposition: this rank's owned particles only (the halo is rebuilt below and
+  // at the next stage); particles are created by the rank whose box holds them
+  if (decomp_) P.resize(n_owned_);
 
   // outflows: particles behind the plane leave the fluid
   auto behind = [&](const OpenBoundarySpec& o, const Vec3& x) {
@@ -80,11 +84,15 @@ void Solver::apply_open_boundaries() {
     }
     return true;
   });
+  if (decomp_) n_owned_ = P.size();
 
   // inflows: a particle dx/2 in front of each element with no particle within dx of it
   bool any_inflow = false;
   for (const OpenBoundarySpec& o : specs) any_inflow = any_inflow || o.kind == OpenBoundarySpec::Kind::Inflow;
   if (!any_inflow) return;
+  // the neighbours' particles at the end of the step, so that every rank decides as a
+  // single rank would (collective; the same inflows on every rank)
+  if (decomp_) decomp_->exchange_halo(P, n_owned_);
   particle_grid_.build(P.x);  // the positions at the end of the step (rebuilt each stage anyway)
   const double dx = config_.dx, r2 = dx * dx, reach2 = 2.25 * dx * dx;
   const double g = config_.gravity.norm();
@@ -112,6 +120,7 @@ void Solver::apply_open_boundaries() {
       const Vec3 slot = E.x[b] + 0.5 * dx * E.n[b];
       double nearest2 = reach2;
       particle_grid_.for_each_within(slot, reach2, [&](std::size_t, const Vec3&, double d2) { nearest2 = std::min(nearest2, d2); });
+      if (decomp_ && !decomp_->box().contains(slot, dim)) continue;  // another rank's
       if (nearest2 < r2 || inside_or_beside_body(slot)) continue;
       // dx behind the nearest particle (it passed dx by at most one step's travel), so the
       // rows keep the spacing dx and the mass flux its value rho U
@@ -120,11 +129,31 @@ void Solver::apply_open_boundaries() {
       const double p = config_.rho0 * g * std::max(o.level - q.dot(up), 0.0);
       const double volume = E.area[b] * dx;  // s_b dx: area x dx in 3D, length x dx in 2D
       const double mass = eos_.density(p) * volume;
-      P.add(q, volume, mass, E.u[b]);
+      created_.push_back({q, volume, mass, E.u[b]});
       ++open_totals_[k].particles;
       open_totals_[k].mass += mass;
     }
   }
+  if (decomp_) P.resize(n_owned_);  // drop the halo: new particles go after the owned ones
+  for (const Created& c : created_) P.add(c.x, c.volume, c.mass, c.velocity);
+  created_.clear();
+  if (decomp_) n_owned_ = P.size();
+}
+
+std::vector<OpenBoundaryTotals> Solver::open_boundary_totals() const {
+  std::vector<OpenBoundaryTotals> t = open_totals_;
+  if (!decomp_ || t.empty()) return t;
+  std::vector<double> v;
+  for (const OpenBoundaryTotals& o : t) {
+    v.push_back(static_cast<double>(o.particles));
+    v.push_back(o.mass);
+  }
+  decomp_->sum(v.data(), static_cast<int>(v.size()));
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    t[k].particles = static_cast<std::size_t>(std::llround(v[2 * k]));
+    t[k].mass = v[2 * k + 1];
+  }
+  return t;
 }
 
 }  // namespace sph_ale

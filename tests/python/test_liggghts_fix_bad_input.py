@@ -136,17 +136,6 @@ density = 500.0
 """
 
 
-OPEN_TOML = """
-[[open_boundary]]
-name = "outlet"
-type = "outflow"
-min = [1.0, 0.0]
-max = [1.0, 1.0]
-normal = "-x"
-level = 0.6
-"""
-
-
 def water_toml():
     return (EXAMPLE / "water.toml").read_text()
 
@@ -265,8 +254,6 @@ BAD = [
     ("scene_twice", granular(f"{SCENE} {OUT} scene water.toml"), {}, ["'scene'", "twice"]),
     ("scene_with_body", granular(f"scene body.toml {OUT}"), {"body.toml": None},
      ["[[body]]"]),
-    ("scene_with_open_boundary", granular(f"scene open.toml {OUT}"), {"open.toml": None},
-     ["[[open_boundary]]", "not yet through the fix"]),
     # no fluid at all
     ("no_fluid_no_block_no_scene", granular(f"dx 0.02 {OUT}"), {}, ["no fluid"]),
     ("no_fluid_scene_without_block", granular(f"scene dry.toml {OUT}"), {"dry.toml": None},
@@ -288,7 +275,6 @@ BAD = [
 # files given as None are made here (they derive from the example's water.toml)
 DERIVED_FILES = {
     "body.toml": lambda: water_toml() + BODY_TOML,
-    "open.toml": lambda: water_toml() + OPEN_TOML,
     "dry.toml": water_toml_without_fluid_block,
 }
 

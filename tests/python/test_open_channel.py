@@ -8,6 +8,7 @@ velocity U, bed pressure rho0 g H, mass flux rho0 U H = 200 kg/(m s). Means are 
 inflow imposes a velocity, the outflow a pressure, and both reflect it), which the start
 leaves at an amplitude of ~1.5 % in depth and ~3.5 % in velocity (measured 2026-12-17).
 """
+import json
 import os
 import shutil
 import subprocess
@@ -154,15 +155,35 @@ def test_bad_open_boundary_is_refused(tmp_path, sph_ale_exe, edit, needle):
     assert not (out / "summary.json").exists()
 
 
-def test_open_boundaries_refused_under_mpi(tmp_path, sph_ale_exe):
+def test_two_ranks_match_one_rank(tmp_path, sph_ale_exe, repo_root):
+    """Under mpirun the regular grid cuts the channel at x = 1 m: the inflow is on rank 0, the
+    outflow on rank 1. Particles are created by the rank whose box holds them, after a halo
+    exchange at the end of the step, so the decisions are those of one rank (measured: the
+    same totals, front and momentum to the 10 digits written at 1 s)."""
     exe = shutil.which("mpirun")
     if exe is None:
         pytest.fail("mpirun not found: scripts/setup.sh installs openmpi-bin", pytrace=False)
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1")
-    scene = tmp_path / "ok.toml"
-    scene.write_text(BASE)
-    cp = subprocess.run([exe, "-np", "2", str(sph_ale_exe), "run", str(scene), "--out", str(tmp_path / "out")],
-                        capture_output=True, text=True, timeout=120, env=env)
-    assert cp.returncode != 0
-    assert "do not run under MPI" in cp.stderr, cp.stderr
+    sets = ["numerics.t_end=1.0", "output.vtk=false", "output.progress=false", "numerics.threads=1"]
+    scene = repo_root / "examples/open_channel/channel.toml"
+    totals = {}
+    for ranks in (1, 2):
+        out = tmp_path / f"np{ranks}"
+        cmd = [exe, "-np", str(ranks), str(sph_ale_exe), "run", str(scene), "--out", str(out)]
+        for s_ in sets:
+            cmd += ["--set", s_]
+        cp = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env)
+        assert cp.returncode == 0, cp.stdout + cp.stderr
+        summary = json.loads((out / "summary.json").read_text())
+        assert summary["mpi_ranks"] == ranks
+        m = summary["metrics"]
+        assert abs(m["open_boundary_mass_balance_error"]) < 1e-10
+        totals[ranks] = (m["open_boundaries"], m["momentum_final"], m["front_x_m"], summary["particles"])
+    (ob1, mom1, front1, n1), (ob2, mom2, front2, n2) = totals[1], totals[2]
+    assert n1 == n2
+    for name in ("inlet", "outlet"):
+        assert ob1[name]["particles"] == ob2[name]["particles"] > 0
+        assert ob2[name]["mass_kg"] == pytest.approx(ob1[name]["mass_kg"], rel=1e-9)
+    assert front2 == pytest.approx(front1, rel=1e-9)
+    assert mom2[0] == pytest.approx(mom1[0], rel=1e-6)

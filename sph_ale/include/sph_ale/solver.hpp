@@ -114,8 +114,10 @@ class Solver {
 
   double time() const { return time_; }
   std::size_t steps() const { return steps_; }
-  // One entry per [[open_boundary]], in the configuration's order.
+  // One entry per [[open_boundary]], in the configuration's order: this rank's part.
   const std::vector<OpenBoundaryTotals>& open_boundaries() const { return open_totals_; }
+  // The same summed over the ranks (collective under a decomposition).
+  std::vector<OpenBoundaryTotals> open_boundary_totals() const;
 
   // Evaluates the right-hand side at the current state (fills derived fields, element
   // pressures and loads) without advancing; used at start-up and for diagnostics.
@@ -232,6 +234,12 @@ class Solver {
   FilmPressureWorkspace film_work_;
   std::vector<OpenBoundaryTotals> open_totals_;
   std::vector<std::size_t> open_first_, open_end_;  // each open boundary's elements
+  struct Created {  // a particle an inflow creates at the end of a step
+    Vec3 x;
+    double volume, mass;
+    Vec3 velocity;
+  };
+  std::vector<Created> created_;  // capacity kept between steps
 
   DomainDecomposition* decomp_ = nullptr;
   ElementReduction element_reduction_;
