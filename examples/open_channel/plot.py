@@ -2,7 +2,7 @@
 """Plot a run of the open channel (examples/open_channel/channel.toml) against the uniform
 state it must keep: depth H, velocity U, bed pressure rho0 g H, mass flux rho0 U H.
 
-    plot.py OUT_DIR [--H 0.4] [--U 0.5] [--window 4 8]
+    plot.py OUT_DIR [--H 0.4] [--U 0.5] [--window 8 12]
 
 Writes OUT_DIR/channel.png (mid-channel depth and velocity against time, the mass rates
 through the inflow and the outflow, the time-mean depth and velocity along the channel) and
@@ -47,9 +47,9 @@ def main(argv=None) -> int:
     ap.add_argument("out_dir", type=Path)
     ap.add_argument("--H", type=float, default=0.4, help="inflow depth and outflow level [m]")
     ap.add_argument("--U", type=float, default=0.5, help="inflow speed [m/s]")
-    ap.add_argument("--window", type=float, nargs=2, default=[4.0, 8.0],
-                    help="time window of the means [s] (default 4 8: one period of the "
-                         "channel's slowest standing wave, 4 L / sqrt(g H))")
+    ap.add_argument("--window", type=float, nargs=2, default=[8.0, 12.0],
+                    help="time window of the means [s] (default 8 12: after the start-up, "
+                         "one period of the channel's slowest standing wave, 4 L / sqrt(g H))")
     a = ap.parse_args(argv)
     r = analyse_channel(a.out_dir, a.H, a.U, window=tuple(a.window))
     fr = r["frames"]

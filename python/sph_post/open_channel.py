@@ -31,7 +31,7 @@ def channel_frames(out_dir: str | Path, dx: float, x_depth=(0.9, 1.1), x_velocit
 
 
 def analyse_channel(out_dir: str | Path, H: float, U: float, rho0: float = 1000.0,
-                    g: float = 9.81, window=(4.0, 8.0), inlet: str = "inlet",
+                    g: float = 9.81, window=(8.0, 12.0), inlet: str = "inlet",
                     outlet: str = "outlet", probe: str = "bed_mid") -> dict:
     out_dir = Path(out_dir)
     s = read_summary(out_dir)

@@ -297,6 +297,13 @@ const std::vector<KeySpec>& keys() {
                       "pressure of the created particles (default: the rectangle's top)",
        .set = [](Target& t, const Value& v) { t.cfg.open_boundaries[t.index].level = v.number; }},
 
+      {.path = "open_boundary[].absorbing", .type = T::Boolean, .default_text = "true",
+       .description = "outflow: the imposed level follows outgoing long surface waves, level + "
+                      "sqrt(H/g) (u_out - U), U the inflows' discharge over the outflows' wetted "
+                      "area, so they leave instead of reflecting; false: the level stays fixed",
+       .variants = {"outflow"},
+       .set = [](Target& t, const Value& v) { t.cfg.open_boundaries[t.index].absorbing = v.boolean; }},
+
       // [[body]]
       {.path = "body[].type", .type = T::String, .default_text = "required",
        .description = "shape: circle, polygon (2D); sphere, stl closed mesh (3D); box (2D/3D)",

@@ -244,10 +244,13 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
     // mass balance: final = initial + created - removed, to round-off
     double created = 0.0, removed = 0.0;
     nlohmann::json open = nlohmann::json::object();
-    for (const auto& o : solver.open_boundary_totals()) {
+    const std::vector<OpenBoundaryTotals> totals = solver.open_boundary_totals();
+    for (std::size_t k = 0; k < totals.size(); ++k) {
+      const OpenBoundaryTotals& o = totals[k];
       (o.inflow ? created : removed) += o.mass;
       open[o.name] = {{"kind", o.inflow ? "inflow" : "outflow"}, {"particles", o.particles},
                       {"mass_kg", o.mass}, {"mean_mass_rate_kg_s", solver.time() > 0 ? o.mass / solver.time() : 0.0}};
+      if (!o.inflow) open[o.name]["level_final_m"] = solver.open_boundary_level(k);
     }
     metrics["open_boundaries"] = open;
     metrics["mass_initial_kg"] = initial.mass;

@@ -12,7 +12,8 @@
 //       p* = p_b = rho0 |g| max(level - height, 0),  u*_n = u_L.n + (p_b - p_L) / (rho_L c_L)
 //     (riemann.hpp, solve_pressure_riemann) and moves with u*_n, so no mass crosses it in the
 //     flux; the particles leave through the plane and are removed once behind it (within the
-//     rectangle widened by a kernel support).
+//     rectangle widened by a kernel support). An absorbing outflow (the default) moves its
+//     level with the outgoing long waves so that they leave (absorb_outgoing_waves).
 // No particle is created inside a body or within dx/2 of its surface.
 // Both complete the kernel support at the plane as a wall does (consistency factors and
 // renormalisation, solver_wall_renormalisation.cpp), without mirror images, film pressure,
@@ -55,6 +56,8 @@ void Solver::add_open_boundaries() {
     open_first_.push_back(first);
     open_end_.push_back(elements_.size());
     open_totals_.push_back({o.name, inflow, 0, 0.0});
+    const double bottom = std::min(o.min.dot(up), o.max.dot(up));
+    outflow_waves_.push_back({std::max(o.level - bottom, 0.0), 0.0, o.level});
   }
 }
 
@@ -85,6 +88,7 @@ void Solver::apply_open_boundaries() {
     return true;
   });
   if (decomp_) n_owned_ = P.size();
+  absorb_outgoing_waves();
 
   // inflows: a particle dx/2 in front of each element with no particle within dx of it
   bool any_inflow = false;
@@ -138,6 +142,78 @@ void Solver::apply_open_boundaries() {
   for (const Created& c : created_) P.add(c.x, c.volume, c.mass, c.velocity);
   created_.clear();
   if (decomp_) n_owned_ = P.size();
+}
+
+// Absorbing outflows: for linear long waves on a depth H (speed c = sqrt(g H)) a wave
+// leaving through the outflow carries eta = (H / c) u', u' its velocity along the outward
+// normal; imposing the level
+//   level(t) = level_0 + sqrt(H / g) (u_out(t) - U)
+// lets it pass without a reflected wave (the characteristic condition of the linearised
+// shallow-water equations; Sommerfeld radiation at c = sqrt(g H)). u_out: the volume-weighted
+// mean outward velocity of the particles within a kernel support of the plane (inside its
+// rectangle); U: the steady outflow velocity the level belongs to, the discharge of the
+// scene's inflows (speed x area) shared by the absorbing outflows in proportion to their
+// wetted areas (rectangle area x H / its vertical extent), 0 without inflows; H = level_0 -
+// the rectangle's lowest point (the bed at the outflow). A horizontal outflow (no vertical
+// extent) keeps its level.
+void Solver::absorb_outgoing_waves() {
+  const std::vector<OpenBoundarySpec>& specs = config_.open_boundaries;
+  const double g = config_.gravity.norm();
+  const Vec3 up = g > 0.0 ? Vec3(-config_.gravity / g) : Vec3::Zero();
+  const int dim = config_.dimension;
+  auto area = [&](const OpenBoundarySpec& o) {
+    double a = 1.0;
+    for (int d = 0; d < dim; ++d)
+      if (d != o.axis) a *= o.max[d] - o.min[d];
+    return a;
+  };
+  auto absorbing = [&](std::size_t k) {
+    const OpenBoundarySpec& o = specs[k];
+    return o.kind == OpenBoundarySpec::Kind::Outflow && o.absorbing && std::abs((o.max - o.min).dot(up)) > 0.0;
+  };
+  double inflow_rate = 0.0, wetted = 0.0;
+  bool any = false;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const OpenBoundarySpec& o = specs[k];
+    if (o.kind == OpenBoundarySpec::Kind::Inflow) inflow_rate += o.speed * area(o);
+    if (!absorbing(k)) continue;
+    any = true;
+    wetted += area(o) * outflow_waves_[k].depth / std::abs((o.max - o.min).dot(up));
+  }
+  if (!any) return;
+  const Particles& P = particles_;
+  const double support = kernel_.support();
+  outflow_sums_.assign(2 * specs.size(), 0.0);  // capacity kept: no allocation after the first step
+  for (std::size_t i = 0; i < owned(); ++i)
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      if (!absorbing(k)) continue;
+      const OpenBoundarySpec& o = specs[k];
+      const double d = o.side * (P.x[i][o.axis] - o.min[o.axis]);
+      if (d < 0.0 || d >= support) continue;
+      bool inside = true;
+      for (int a = 0; a < dim; ++a)
+        if (a != o.axis && (P.x[i][a] < o.min[a] || P.x[i][a] > o.max[a])) inside = false;
+      if (!inside) continue;
+      outflow_sums_[2 * k] += P.w[i] * (-o.side) * P.mom[i][o.axis] / P.m[i];
+      outflow_sums_[2 * k + 1] += P.w[i];
+    }
+  if (decomp_) decomp_->sum(outflow_sums_.data(), static_cast<int>(outflow_sums_.size()));
+  const double steady = wetted > 0.0 ? inflow_rate / wetted : 0.0;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    if (!absorbing(k) || !(outflow_sums_[2 * k + 1] > 0.0)) continue;
+    const OpenBoundarySpec& o = specs[k];
+    OutflowWave& wave = outflow_waves_[k];
+    const double u_out = outflow_sums_[2 * k] / outflow_sums_[2 * k + 1];
+    wave.mean_velocity = steady;
+    wave.level = o.level + std::sqrt(wave.depth / g) * (u_out - steady);
+    for (std::size_t b = open_first_[k]; b < open_end_[k]; ++b)
+      elements_.imposed_pressure[b] = config_.rho0 * g * std::max(wave.level - elements_.x[b].dot(up), 0.0);
+  }
+}
+
+double Solver::open_boundary_level(std::size_t k) const {
+  if (config_.open_boundaries[k].kind == OpenBoundarySpec::Kind::Inflow) return std::nan("");
+  return outflow_waves_[k].level;
 }
 
 std::vector<OpenBoundaryTotals> Solver::open_boundary_totals() const {

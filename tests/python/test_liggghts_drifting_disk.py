@@ -4,7 +4,7 @@ at x = 0 creates particles, outflow at x = 2 m removes them) drifts downstream, 
 LIGGGHTS atom through fix sph/ale (every 4) and as a standalone rigid body on the same
 scene file. Target (issue 4, "the same falling sphere as a LIGGGHTS atom and as a
 standalone rigid body: trajectories within 1 %"), here with the fluid flowing in and out:
-max |x - x_standalone| within 1 % of the drift (measured 0.44 % over 1.5 s); and under
+max |x - x_standalone| within 1 % of the drift (measured 0.46 % over 1.5 s); and under
 `mpirun -np 2` (LIGGGHTS cuts the channel at x = 1 m, inflow and outflow on different
 ranks) the same trajectory as on one rank (measured: 4e-11 m at 1 s).
 """

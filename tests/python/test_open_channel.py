@@ -1,12 +1,12 @@
 """Open boundaries (DESIGN.md 3; sph_ale/src/solver_open_boundaries.cpp): uniform flow in a
 2D open channel, examples/open_channel/channel.toml (depth H = 0.4 m, U = 0.5 m/s, bed 2 m
-long, frictionless, dx = 0.02 m, 8 s: four flushes of the channel).
+long, frictionless, dx = 0.02 m, 12 s: six flushes of the channel).
 
 The inviscid steady state is the uniform state itself, so the references are exact: depth H,
 velocity U, bed pressure rho0 g H, mass flux rho0 U H = 200 kg/(m s). Means are taken over
-4-8 s, one period of the channel's slowest standing wave (4 L / sqrt(g H) = 4.0 s: the
-inflow imposes a velocity, the outflow a pressure, and both reflect it), which the start
-leaves at an amplitude of ~1.5 % in depth and ~3.5 % in velocity (measured 2026-12-17).
+8-12 s, after the start-up and one period of the channel's slowest standing wave (4 L /
+sqrt(g H) = 4.0 s: the inflow imposes a velocity and reflects it; the absorbing outflow lets
+it leave). Measured 2026-12-17 (fourth session) in the comments.
 """
 import json
 import os
@@ -16,6 +16,7 @@ import subprocess
 import pytest
 
 from sph_post.open_channel import analyse_channel
+from sph_post.outputs import read_fluid_csv
 
 H, U = 0.4, 0.5
 
@@ -35,28 +36,88 @@ def test_mass_changes_only_by_the_particles_created_and_removed(channel):
     assert abs(r["mass_balance_error"]) < 1e-10, r["mass_balance_error"]
     ob = summary["metrics"]["open_boundaries"]
     assert ob["inlet"]["kind"] == "inflow" and ob["outlet"]["kind"] == "outflow"
-    # one row of 20 particles each dx / U = 0.04 s: 4000 in 8 s (measured 4000)
-    assert abs(ob["inlet"]["particles"] - 4000) <= 20, ob
+    # one row of 20 particles each dx / U = 0.04 s: 6000 in 12 s (measured 5990)
+    assert abs(ob["inlet"]["particles"] - 6000) <= 30, ob
 
 
 def test_mass_fluxes_match_rho_u_h(channel):
     r, _ = channel
-    # measured +0.7 % in (+0.5 % of it the hydrostatic compression at c0 = 20 m/s), -0.5 % out
+    # measured +0.49 % in (the hydrostatic compression at c0 = 20 m/s is +0.49 %), +0.43 % out
     assert abs(r["rate_in_rel"]) < 0.01, r["rate_in"]
-    assert abs(r["rate_out_rel"]) < 0.02, r["rate_out"]
-    # the particle count stays within 2 % of the initial 2000 (measured -1.25 / +0.8 %)
-    assert -0.02 < r["particles_min_rel"] and r["particles_max_rel"] < 0.02, r
+    assert abs(r["rate_out_rel"]) < 0.01, r["rate_out"]
+    # the particle count stays within 1.5 % of the initial 2000 (measured -0.8 / -0.1 %)
+    assert -0.015 < r["particles_min_rel"] and r["particles_max_rel"] < 0.015, r
 
 
 def test_depth_velocity_and_pressure_stay_uniform(channel):
     r, _ = channel
-    # means over 4-8 s: depth -0.48 %, velocity -1.05 %, bed pressure -0.59 % (measured)
+    # means over 8-12 s: depth -0.09 %, velocity -0.37 %, bed pressure -0.27 % (measured)
     assert abs(r["depth_mean_rel"]) < 0.01, r["depth_mean"]
-    assert abs(r["velocity_mean_rel"]) < 0.02, r["velocity_mean"]
+    assert abs(r["velocity_mean_rel"]) < 0.01, r["velocity_mean"]
     assert abs(r["bed_pressure_rel"]) < 0.01, r["bed_pressure"]
-    # every frame: depth within 1.6 %, velocity within 3.4 % (the standing wave)
-    assert r["depth_max_rel"] < 0.03, r["depth_max_rel"]
-    assert r["velocity_max_rel"] < 0.05, r["velocity_max_rel"]
+    # every frame: depth within 0.73 %, velocity within 1.43 % (what is left of the start-up)
+    assert r["depth_max_rel"] < 0.02, r["depth_max_rel"]
+    assert r["velocity_max_rel"] < 0.03, r["velocity_max_rel"]
+
+
+WAVE = """
+dimension = 2
+[domain]
+min = [-0.1, -0.1]
+max = [2.1, 1.0]
+[fluid]
+c0 = 20.0
+[numerics]
+dx = 0.02
+t_end = 4.0
+[output]
+interval = 0.05
+vtk = false
+progress = false
+[[fluid_block]]
+min = [0.0, 0.0]
+max = [2.0, 0.4]
+[[fluid_block]]
+min = [0.2, 0.4]
+max = [1.4, 0.44]
+[[wall]]
+name = "channel"
+type = "box"
+min = [0.0, 0.0]
+max = [2.0, 0.9]
+open_faces = ["+x", "+y"]
+[[open_boundary]]
+name = "outlet"
+type = "outflow"
+min = [2.0, 0.0]
+max = [2.0, 0.9]
+normal = "-x"
+level = 0.4
+"""
+
+
+def test_absorbing_outflow_lets_a_long_wave_leave(run_scene, tmp_path):
+    """Still water 0.4 m deep behind a wall, with a hump 1.2 m long and 4 cm high on it, and
+    an outflow at the level 0.4 m: the hump runs out as long waves (one directly, one after
+    its reflection at the wall). Where the waves leave without reflection the channel keeps
+    the water below the outflow's level: at 3-4 s its mass is that of the 0.4 m layer
+    (measured -0.93 %, the hump's nonlinearity). The fixed level (absorbing = false)
+    reflects the hump as a depression that the outflow cannot refill, as it only removes
+    particles: -6.9 % (measured), the reason absorbing is the default."""
+    scene = tmp_path / "wave.toml"
+    scene.write_text(WAVE)
+    masses = {}
+    for absorbing in (True, False):
+        out = tmp_path / f"absorbing_{absorbing}"
+        _, s = run_scene(scene, out, sets=[f"open_boundary.0.absorbing={str(absorbing).lower()}"])
+        f = read_fluid_csv(out)
+        t, m = f["t"], f["mass"]
+        layer = m[0] * 0.4 / (0.4 + 1.2 * 0.04 / 2.0)  # the 0.4 m layer alone
+        masses[absorbing] = float(m[t >= 3.0].mean() / layer - 1)
+        assert abs(s["metrics"]["open_boundary_mass_balance_error"]) < 1e-10
+    print(masses)
+    assert abs(masses[True]) < 0.015, masses
+    assert masses[False] < masses[True] - 0.02, masses
 
 
 def test_open_boundaries_3d_run_and_balance_mass(run_scene, repo_root, tmp_path):

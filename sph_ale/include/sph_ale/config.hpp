@@ -53,6 +53,9 @@ struct OpenBoundarySpec {
   double side = 1.0;         // normal into the fluid: side * e_axis
   double speed = 0.0;        // inflow: velocity along the normal into the fluid, m/s (> 0)
   double level = 0.0;        // height (along -g) of the free surface of the imposed pressure, m
+  // outflow: the imposed level follows outgoing long surface waves (non-reflecting,
+  // solver_open_boundaries.cpp); false: the level stays fixed (reflects them)
+  bool absorbing = true;
   Vec3 normal() const { Vec3 n = Vec3::Zero(); n[axis] = side; return n; }
 };
 

@@ -118,6 +118,9 @@ class Solver {
   const std::vector<OpenBoundaryTotals>& open_boundaries() const { return open_totals_; }
   // The same summed over the ranks (collective under a decomposition).
   std::vector<OpenBoundaryTotals> open_boundary_totals() const;
+  // The level an outflow imposes now (m): its `level`, or for an absorbing one the level
+  // following the outgoing waves; NaN for an inflow.
+  double open_boundary_level(std::size_t k) const;
 
   // Evaluates the right-hand side at the current state (fills derived fields, element
   // pressures and loads) without advancing; used at start-up and for diagnostics.
@@ -173,6 +176,7 @@ class Solver {
   void compute_wall_factors();
   void add_open_boundaries();
   void apply_open_boundaries();
+  void absorb_outgoing_waves();
   void apply_wall_gap_closure();
   void shift_particles();
   std::size_t enforce_impermeability();
@@ -240,6 +244,13 @@ class Solver {
     Vec3 velocity;
   };
   std::vector<Created> created_;  // capacity kept between steps
+  struct OutflowWave {  // an absorbing outflow's state (absorb_outgoing_waves)
+    double depth = 0.0;          // level - the rectangle's lowest point, m
+    double mean_velocity = 0.0;  // the steady outflow velocity the level belongs to, m/s
+    double level = 0.0;          // the level imposed now, m
+  };
+  std::vector<OutflowWave> outflow_waves_;  // one per open boundary (used by absorbing outflows)
+  std::vector<double> outflow_sums_;  // per open boundary: sum w u_out, sum w (capacity kept)
 
   DomainDecomposition* decomp_ = nullptr;
   ElementReduction element_reduction_;
