@@ -2,13 +2,13 @@
 from tests, examples and benchmarks, and reading what they write."""
 from __future__ import annotations
 
-import os
-import shutil
 import subprocess
 import time
 from pathlib import Path
 
 import numpy as np
+
+from .runner import mpirun_env
 
 
 def run_liggghts(exe, input_file, out_dir, variables: dict | None = None, expect=(),
@@ -33,12 +33,8 @@ def run_liggghts(exe, input_file, out_dir, variables: dict | None = None, expect
         cmd += ["-var", str(k), str(v)]
     env = None
     if ranks is not None:
-        mpirun = shutil.which("mpirun")
-        if mpirun is None:
-            raise RuntimeError("mpirun not found: scripts/setup.sh installs openmpi-bin")
+        mpirun, env = mpirun_env()
         cmd = [mpirun, "-np", str(ranks)] + cmd
-        env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-                   OMPI_MCA_rmaps_base_oversubscribe="1")
     screen_path = None if screen is None else out / screen
     cmd += ["-log", str(out / "log.liggghts"), "-screen", "none" if screen_path is None else str(screen_path)]
     t0 = time.perf_counter()

@@ -2,11 +2,24 @@
 from __future__ import annotations
 
 import json
+import os
+import shutil
 import subprocess
 from pathlib import Path
 from typing import Iterable, Mapping
 
 from . import SPH_ALE_EXE
+
+
+def mpirun_env() -> tuple[str, dict]:
+    """(mpirun executable, environment) for Open MPI runs as root and on more ranks than
+    cores; RuntimeError when mpirun is missing."""
+    exe = shutil.which("mpirun")
+    if exe is None:
+        raise RuntimeError("mpirun not found: scripts/setup.sh installs openmpi-bin")
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    return exe, env
 
 
 def _set_args(sets) -> list[str]:

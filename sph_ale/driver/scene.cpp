@@ -715,17 +715,20 @@ void Reader::validate(Scene& cfg) {
     }
   }
 
+  // names of open boundaries and bodies: default stem<i>, valid, unique among all owners
+  auto check_name = [&](std::string& name, const std::string& p, const std::string& stem, std::size_t i) {
+    if (!node_of_.count(p + ".name") && !override_of_.count(p + ".name")) name = stem + std::to_string(i);
+    if (!valid_name(name))
+      bad(p + ".name", "invalid name " + quote(name) + " (use letters, digits, '_', '-' and '.')");
+    if (auto [it, fresh] = wall_names.emplace(name, i); !fresh)
+      bad(p + ".name", "duplicate name " + quote(name) + " (names are unique among walls, open boundaries and bodies)");
+  };
   const double g_norm = cfg.gravity.norm();
   const Vec3 up = g_norm > 0.0 ? Vec3(-cfg.gravity / g_norm) : Vec3::Zero();
   for (std::size_t i = 0; i < cfg.open_boundaries.size(); ++i) {
     OpenBoundarySpec& o = cfg.open_boundaries[i];
     const std::string p = "open_boundary[" + std::to_string(i) + "]";
-    if (!node_of_.count(p + ".name") && !override_of_.count(p + ".name"))
-      o.name = "open" + std::to_string(i);
-    if (!valid_name(o.name))
-      bad(p + ".name", "invalid name " + quote(o.name) + " (use letters, digits, '_', '-' and '.')");
-    if (auto [it, fresh] = wall_names.emplace(o.name, i); !fresh)
-      bad(p + ".name", "duplicate name " + quote(o.name) + " (names are unique among walls, open boundaries and bodies)");
+    check_name(o.name, p, "open", i);
     if (o.axis >= dim_)
       bad(p + ".normal", "normal along " + std::string(kAxis[o.axis]) + " does not exist in " +
                              std::to_string(dim_) + "D");
@@ -760,12 +763,7 @@ void Reader::validate(Scene& cfg) {
     coupling::BodySpec& b = cfg.bodies.bodies[i];
     using K = coupling::BodySpec::Kind;
     const std::string p = "body[" + std::to_string(i) + "]";
-    if (!node_of_.count(p + ".name") && !override_of_.count(p + ".name"))
-      b.name = "body" + std::to_string(i);
-    if (!valid_name(b.name))
-      bad(p + ".name", "invalid name " + quote(b.name) + " (use letters, digits, '_', '-' and '.')");
-    if (auto [it, fresh] = wall_names.emplace(b.name, i); !fresh)
-      bad(p + ".name", "duplicate name " + quote(b.name) + " (names are unique among walls and bodies)");
+    check_name(b.name, p, "body", i);
     const bool has_density = node_of_.count(p + ".density") || override_of_.count(p + ".density");
     const bool has_mass = node_of_.count(p + ".mass") || override_of_.count(p + ".mass");
     if (has_density == has_mass)

@@ -10,26 +10,22 @@ within 1e-6 relative (measured ~1e-9 at 0.6 s), mass exactly to 1e-12, every VTK
 with all 1250 particles on rank 0's output. And a rigid body on the cut between the boxes.
 """
 import json
-import os
-import shutil
 import subprocess
 
 import numpy as np
 import pytest
 
-from sph_post import outputs
+from sph_post import outputs, runner
 
 SETS = ["numerics.dx=0.04", "numerics.t_end=0.45", "numerics.threads=1", "domain.max=[2.0,2.5]",
         "wall.0.max=[2.0,2.4]", "output.interval=0.05"]
 
 
 def mpirun():
-    exe = shutil.which("mpirun")
-    if exe is None:
-        pytest.fail("mpirun not found: scripts/setup.sh installs openmpi-bin", pytrace=False)
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMPI_MCA_rmaps_base_oversubscribe="1")
-    return exe, env
+    try:
+        return runner.mpirun_env()
+    except RuntimeError as e:
+        pytest.fail(str(e), pytrace=False)
 
 
 def run(sph_ale_exe, repo_root, out, ranks, extra=()):

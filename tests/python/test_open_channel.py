@@ -9,12 +9,11 @@ sqrt(g H) = 4.0 s: the inflow imposes a velocity and reflects it; the absorbing 
 it leave). Measured 2026-12-17 (fourth session) in the comments.
 """
 import json
-import os
-import shutil
 import subprocess
 
 import pytest
 
+from sph_post import runner
 from sph_post.open_channel import analyse_channel
 from sph_post.outputs import read_fluid_csv
 
@@ -60,7 +59,10 @@ def test_depth_velocity_and_pressure_stay_uniform(channel):
     assert r["velocity_max_rel"] < 0.03, r["velocity_max_rel"]
 
 
-WAVE = """
+def channel_2d(dx: float, t_end: float, body: str) -> str:
+    """A 2D scene over the channel's domain (x -0.1..2.1 m) with `body` (blocks, walls, open
+    boundaries) appended; no VTK, no progress line."""
+    return f"""
 dimension = 2
 [domain]
 min = [-0.1, -0.1]
@@ -68,12 +70,26 @@ max = [2.1, 1.0]
 [fluid]
 c0 = 20.0
 [numerics]
-dx = 0.02
-t_end = 4.0
+dx = {dx}
+t_end = {t_end}
 [output]
 interval = 0.05
 vtk = false
 progress = false
+{body}"""
+
+
+OUTLET = """
+[[open_boundary]]
+name = "outlet"
+type = "outflow"
+min = [2.0, 0.0]
+max = [2.0, 0.9]
+normal = "-x"
+level = 0.4
+"""
+
+WAVE = channel_2d(0.02, 4.0, """
 [[fluid_block]]
 min = [0.0, 0.0]
 max = [2.0, 0.4]
@@ -86,14 +102,7 @@ type = "box"
 min = [0.0, 0.0]
 max = [2.0, 0.9]
 open_faces = ["+x", "+y"]
-[[open_boundary]]
-name = "outlet"
-type = "outflow"
-min = [2.0, 0.0]
-max = [2.0, 0.9]
-normal = "-x"
-level = 0.4
-"""
+""" + OUTLET)
 
 
 def test_absorbing_outflow_lets_a_long_wave_leave(run_scene, tmp_path):
@@ -171,29 +180,11 @@ level = 0.3
     assert abs(m["mass_relative_change"]) < 0.05, m["mass_relative_change"]
 
 
-BASE = """
-dimension = 2
-[domain]
-min = [-0.1, -0.1]
-max = [2.1, 1.0]
-[fluid]
-c0 = 20.0
-[numerics]
-dx = 0.05
-t_end = 0.01
-[output]
-progress = false
+BASE = channel_2d(0.05, 0.01, """
 [[fluid_block]]
 min = [0.0, 0.0]
 max = [2.0, 0.4]
-[[open_boundary]]
-name = "outlet"
-type = "outflow"
-min = [2.0, 0.0]
-max = [2.0, 0.9]
-normal = "-x"
-level = 0.4
-"""
+""" + OUTLET)
 
 
 @pytest.mark.parametrize("edit,needle", [
@@ -221,11 +212,10 @@ def test_two_ranks_match_one_rank(tmp_path, sph_ale_exe, repo_root):
     outflow on rank 1. Particles are created by the rank whose box holds them, after a halo
     exchange at the end of the step, so the decisions are those of one rank (measured: the
     same totals, front and momentum to the 10 digits written at 1 s)."""
-    exe = shutil.which("mpirun")
-    if exe is None:
-        pytest.fail("mpirun not found: scripts/setup.sh installs openmpi-bin", pytrace=False)
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMPI_MCA_rmaps_base_oversubscribe="1")
+    try:
+        exe, env = runner.mpirun_env()
+    except RuntimeError as e:
+        pytest.fail(str(e), pytrace=False)
     sets = ["numerics.t_end=1.0", "output.vtk=false", "output.progress=false", "numerics.threads=1"]
     scene = repo_root / "examples/open_channel/channel.toml"
     totals = {}
