@@ -96,6 +96,7 @@ std::size_t Solver::remove_particles(const std::function<bool(const Vec3&)>& rem
   P.resize(owned());  // the halo is rebuilt at the next stage
   const std::size_t removed = P.remove_unless([&](std::size_t i) { return !remove(P.x[i]); });
   if (decomp_) n_owned_ = P.size();
+  lists_renumbered_ = lists_renumbered_ || removed > 0;
   return removed;
 }
 
@@ -133,6 +134,7 @@ void Solver::build_neighbours() {
   element_grid_.build(elements_.x);
   pair_start_.resize(n + 1);
   wall_start_.resize(n + 1);
+  lists_renumbered_ = false;
   wall_renorm_.resize(n);
   wall_omega_.resize(n);
   wall_mirrored_.resize(n);
@@ -256,14 +258,23 @@ void Solver::element_clearance(std::vector<double>& clearance) const {
   const SurfaceElements& E = elements_;
   clearance.assign(E.size(), std::numeric_limits<double>::infinity());
   const double lateral = 0.75 * config_.dx;
-  const std::size_t listed = wall_start_.empty() ? 0 : std::min(owned(), wall_start_.size() - 1);
-  for (std::size_t i = 0; i < listed; ++i)
-    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
-      const std::size_t b = wall_b_[k];
-      const Vec3 d = P.x[i] - E.x[b];
-      const double dn = d.dot(E.n[b]);
-      if (dn > 0.0 && (d - dn * E.n[b]).norm() < lateral) clearance[b] = std::min(clearance[b], dn);
-    }
+  auto visit = [&](std::size_t i, std::size_t b) {
+    const Vec3 d = P.x[i] - E.x[b];
+    const double dn = d.dot(E.n[b]);
+    if (dn > 0.0 && (d - dn * E.n[b]).norm() < lateral) clearance[b] = std::min(clearance[b], dn);
+  };
+  if (lists_renumbered_) {
+    // particles were removed since the last stage (an outflow, Solver::remove_particles):
+    // the lists name other particles now; the elements around each particle from the grid
+    // (built on the elements' end-of-step positions by enforce_impermeability)
+    const double s2 = kernel_.support() * kernel_.support();
+    for (std::size_t i = 0; i < owned(); ++i)
+      element_grid_.for_each_within(P.x[i], s2, [&](std::size_t b, const Vec3&, double) { visit(i, b); });
+  } else {
+    const std::size_t listed = wall_start_.empty() ? 0 : std::min(owned(), wall_start_.size() - 1);
+    for (std::size_t i = 0; i < listed; ++i)
+      for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) visit(i, wall_b_[k]);
+  }
   if (decomp_ && !element_reduction_ && !clearance.empty()) decomp_->min(clearance.data(), static_cast<int>(clearance.size()));
 }
 

@@ -78,7 +78,7 @@ void Solver::apply_open_boundaries() {
       if (d != o.axis && (x[d] < o.min[d] - support || x[d] > o.max[d] + support)) return false;
     return true;
   };
-  P.remove_unless([&](std::size_t i) {
+  const std::size_t removed = P.remove_unless([&](std::size_t i) {
     for (std::size_t k = 0; k < specs.size(); ++k) {
       if (specs[k].kind != OpenBoundarySpec::Kind::Outflow || !behind(specs[k], P.x[i])) continue;
       ++open_totals_[k].particles;
@@ -88,6 +88,7 @@ void Solver::apply_open_boundaries() {
     return true;
   });
   if (decomp_) n_owned_ = P.size();
+  lists_renumbered_ = lists_renumbered_ || removed > 0;
   absorb_outgoing_waves();
 
   // inflows: a particle dx/2 in front of each element with no particle within dx of it

@@ -143,7 +143,8 @@ class Solver {
   // of a fluid particle in front of it (lateral offset below 0.75 dx) among the particles
   // whose support holds it; +infinity where none. On a lattice beside a wall 0.5 dx; a
   // void between a body and the fluid shows as more than about 1.25 dx (docs/bodies.md).
-  // From the neighbour lists of the last stage; collective under a regular-grid MPI
+  // From the neighbour lists of the last stage (the element grid where particles were
+  // removed since: an outflow, remove_particles); collective under a regular-grid MPI
   // decomposition (minimum over the ranks); with an element reduction (the LIGGGHTS fix)
   // the values are this rank's.
   void element_clearance(std::vector<double>& clearance) const;
@@ -264,6 +265,7 @@ class Solver {
   double max_signal_ = 0.0, max_accel_ = 0.0;
   double max_speed_seen_ = 0.0;
   double lattice_neighbours_ = 1.0;  // neighbours within a support on the initial lattice
+  bool lists_renumbered_ = false;  // particles removed since the lists were built (element_clearance)
 };
 
 }  // namespace sph_ale
