@@ -31,6 +31,15 @@
 
 namespace sph_ale {
 
+namespace {
+// x lies within the open boundary's rectangle, widened by margin, across its normal
+bool across_within(const OpenBoundarySpec& o, const Vec3& x, int dim, double margin) {
+  for (int d = 0; d < dim; ++d)
+    if (d != o.axis && (x[d] < o.min[d] - margin || x[d] > o.max[d] + margin)) return false;
+  return true;
+}
+}  // namespace
+
 void Solver::add_open_boundaries() {
   const double g = config_.gravity.norm();
   const Vec3 up = g > 0.0 ? Vec3(-config_.gravity / g) : Vec3::Zero();
@@ -57,8 +66,22 @@ void Solver::add_open_boundaries() {
     open_end_.push_back(elements_.size());
     open_totals_.push_back({o.name, inflow, 0, 0.0});
     const double bottom = std::min(o.min.dot(up), o.max.dot(up));
-    outflow_waves_.push_back({std::max(o.level - bottom, 0.0), 0.0, o.level});
+    const double height = std::abs((o.max - o.min).dot(up));
+    // absorbing: an outflow with a vertical extent (a horizontal one keeps its level)
+    outflow_waves_.push_back({!inflow && o.absorbing && height > 0.0, std::max(o.level - bottom, 0.0), o.level});
   }
+  // the steady outflow velocity of the absorbing outflows (absorb_outgoing_waves): the
+  // inflows' discharge over the absorbing outflows' wetted area
+  double inflow_rate = 0.0, wetted = 0.0;
+  for (std::size_t k = 0; k < config_.open_boundaries.size(); ++k) {
+    const OpenBoundarySpec& o = config_.open_boundaries[k];
+    double area = 1.0;
+    for (int d = 0; d < config_.dimension; ++d)
+      if (d != o.axis) area *= o.max[d] - o.min[d];
+    if (o.kind == OpenBoundarySpec::Kind::Inflow) inflow_rate += o.speed * area;
+    if (outflow_waves_[k].absorbing) wetted += area * outflow_waves_[k].depth / std::abs((o.max - o.min).dot(up));
+  }
+  absorbing_steady_velocity_ = wetted > 0.0 ? inflow_rate / wetted : 0.0;
 }
 
 void Solver::apply_open_boundaries() {
@@ -73,10 +96,7 @@ void Solver::apply_open_boundaries() {
 
   // outflows: particles behind the plane leave the fluid
   auto behind = [&](const OpenBoundarySpec& o, const Vec3& x) {
-    if (o.side * (x[o.axis] - o.min[o.axis]) >= 0.0) return false;
-    for (int d = 0; d < dim; ++d)
-      if (d != o.axis && (x[d] < o.min[d] - support || x[d] > o.max[d] + support)) return false;
-    return true;
+    return o.side * (x[o.axis] - o.min[o.axis]) < 0.0 && across_within(o, x, dim, support);
   };
   const std::size_t removed = P.remove_unless([&](std::size_t i) {
     for (std::size_t k = 0; k < specs.size(); ++k) {
@@ -123,9 +143,9 @@ void Solver::apply_open_boundaries() {
     if (o.kind != OpenBoundarySpec::Kind::Inflow) continue;
     for (std::size_t b = open_first_[k]; b < open_end_[k]; ++b) {
       const Vec3 slot = E.x[b] + 0.5 * dx * E.n[b];
+      if (decomp_ && !decomp_->box().contains(slot, dim)) continue;  // another rank's
       double nearest2 = reach2;
       particle_grid_.for_each_within(slot, reach2, [&](std::size_t, const Vec3&, double d2) { nearest2 = std::min(nearest2, d2); });
-      if (decomp_ && !decomp_->box().contains(slot, dim)) continue;  // another rank's
       if (nearest2 < r2 || inside_or_beside_body(slot)) continue;
       // dx behind the nearest particle (it passed dx by at most one step's travel), so the
       // rows keep the spacing dx and the mass flux its value rho U
@@ -158,55 +178,32 @@ void Solver::apply_open_boundaries() {
 // the rectangle's lowest point (the bed at the outflow). A horizontal outflow (no vertical
 // extent) keeps its level.
 void Solver::absorb_outgoing_waves() {
+  bool any = false;
+  for (const OutflowWave& w : outflow_waves_) any = any || w.absorbing;
+  if (!any) return;
   const std::vector<OpenBoundarySpec>& specs = config_.open_boundaries;
   const double g = config_.gravity.norm();
-  const Vec3 up = g > 0.0 ? Vec3(-config_.gravity / g) : Vec3::Zero();
+  const Vec3 up = -config_.gravity / g;  // open boundaries need gravity (scene check)
   const int dim = config_.dimension;
-  auto area = [&](const OpenBoundarySpec& o) {
-    double a = 1.0;
-    for (int d = 0; d < dim; ++d)
-      if (d != o.axis) a *= o.max[d] - o.min[d];
-    return a;
-  };
-  auto absorbing = [&](std::size_t k) {
-    const OpenBoundarySpec& o = specs[k];
-    return o.kind == OpenBoundarySpec::Kind::Outflow && o.absorbing && std::abs((o.max - o.min).dot(up)) > 0.0;
-  };
-  double inflow_rate = 0.0, wetted = 0.0;
-  bool any = false;
-  for (std::size_t k = 0; k < specs.size(); ++k) {
-    const OpenBoundarySpec& o = specs[k];
-    if (o.kind == OpenBoundarySpec::Kind::Inflow) inflow_rate += o.speed * area(o);
-    if (!absorbing(k)) continue;
-    any = true;
-    wetted += area(o) * outflow_waves_[k].depth / std::abs((o.max - o.min).dot(up));
-  }
-  if (!any) return;
   const Particles& P = particles_;
   const double support = kernel_.support();
   outflow_sums_.assign(2 * specs.size(), 0.0);  // capacity kept: no allocation after the first step
   for (std::size_t i = 0; i < owned(); ++i)
     for (std::size_t k = 0; k < specs.size(); ++k) {
-      if (!absorbing(k)) continue;
+      if (!outflow_waves_[k].absorbing) continue;
       const OpenBoundarySpec& o = specs[k];
       const double d = o.side * (P.x[i][o.axis] - o.min[o.axis]);
-      if (d < 0.0 || d >= support) continue;
-      bool inside = true;
-      for (int a = 0; a < dim; ++a)
-        if (a != o.axis && (P.x[i][a] < o.min[a] || P.x[i][a] > o.max[a])) inside = false;
-      if (!inside) continue;
+      if (d < 0.0 || d >= support || !across_within(o, P.x[i], dim, 0.0)) continue;
       outflow_sums_[2 * k] += P.w[i] * (-o.side) * P.mom[i][o.axis] / P.m[i];
       outflow_sums_[2 * k + 1] += P.w[i];
     }
   if (decomp_) decomp_->sum(outflow_sums_.data(), static_cast<int>(outflow_sums_.size()));
-  const double steady = wetted > 0.0 ? inflow_rate / wetted : 0.0;
+  const double steady = absorbing_steady_velocity_;
   for (std::size_t k = 0; k < specs.size(); ++k) {
-    if (!absorbing(k) || !(outflow_sums_[2 * k + 1] > 0.0)) continue;
-    const OpenBoundarySpec& o = specs[k];
     OutflowWave& wave = outflow_waves_[k];
+    if (!wave.absorbing || !(outflow_sums_[2 * k + 1] > 0.0)) continue;
     const double u_out = outflow_sums_[2 * k] / outflow_sums_[2 * k + 1];
-    wave.mean_velocity = steady;
-    wave.level = o.level + std::sqrt(wave.depth / g) * (u_out - steady);
+    wave.level = specs[k].level + std::sqrt(wave.depth / g) * (u_out - steady);
     for (std::size_t b = open_first_[k]; b < open_end_[k]; ++b)
       elements_.imposed_pressure[b] = config_.rho0 * g * std::max(wave.level - elements_.x[b].dot(up), 0.0);
   }

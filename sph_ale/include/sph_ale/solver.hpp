@@ -245,12 +245,13 @@ class Solver {
     Vec3 velocity;
   };
   std::vector<Created> created_;  // capacity kept between steps
-  struct OutflowWave {  // an absorbing outflow's state (absorb_outgoing_waves)
-    double depth = 0.0;          // level - the rectangle's lowest point, m
-    double mean_velocity = 0.0;  // the steady outflow velocity the level belongs to, m/s
-    double level = 0.0;          // the level imposed now, m
+  struct OutflowWave {  // an outflow's level (absorb_outgoing_waves)
+    bool absorbing = false;  // an absorbing outflow with a vertical extent
+    double depth = 0.0;      // level - the rectangle's lowest point, m
+    double level = 0.0;      // the level imposed now, m
   };
   std::vector<OutflowWave> outflow_waves_;  // one per open boundary (used by absorbing outflows)
+  double absorbing_steady_velocity_ = 0.0;  // the inflows' discharge over the absorbing outflows' wetted area, m/s
   std::vector<double> outflow_sums_;  // per open boundary: sum w u_out, sum w (capacity kept)
 
   DomainDecomposition* decomp_ = nullptr;
