@@ -223,14 +223,23 @@ void Solver::compute_fluxes() {
 void Solver::compute_element_loads() {
   // P_b = sum_i 2 w_i P*_ib W_ib (paper eq. 4) from the values the fluxes used; a serial
   // pass over the particle-element pairs keeps the sum deterministic.
+  // With the wall renormalisation the load is the local pressure in front of the element
+  // (below), so only particles in front of its plane, (x_i - x_b) . n_b > 0, enter: around
+  // a body's convex corner, or across a body thinner than the kernel support, a particle
+  // behind the plane reads the fluid on another face (its pressure extrapolated through
+  // the corner: a fixed square in still water read 5.7 % under its buoyancy with them,
+  // docs/bodies.md). Particles in a tank are in front of every wall: the same sums there.
   SurfaceElements& E = elements_;
   const Particles& P = particles_;
+  const bool front_only = config_.wall_renormalisation;
   std::fill(E.pressure.begin(), E.pressure.end(), 0.0);
   std::fill(E.pressure_shepard.begin(), E.pressure_shepard.end(), 0.0);  // holds the weights first
   for (std::size_t i = 0; i < owned(); ++i)
     for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
-      E.pressure[wall_b_[k]] += 2.0 * P.w[i] * wall_pstar_[k] * wall_w_[k];
-      E.pressure_shepard[wall_b_[k]] += 2.0 * P.w[i] * wall_w_[k];
+      const std::size_t b = wall_b_[k];
+      if (front_only && !((P.x[i] - E.x[b]).dot(E.n[b]) > 0.0)) continue;
+      E.pressure[b] += 2.0 * P.w[i] * wall_pstar_[k] * wall_w_[k];
+      E.pressure_shepard[b] += 2.0 * P.w[i] * wall_w_[k];
     }
   // The reaction of the mirror images' wall-normal force (compute_wall_factors) as a
   // pressure on the particle's elements, shared in proportion to s_b W~_ib:
