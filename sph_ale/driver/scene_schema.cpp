@@ -158,6 +158,11 @@ const std::vector<KeySpec>& keys() {
                       "the pressure of the fluid around them (unresolved film; a force between "
                       "the two solids)",
        .set = [](Target& t, const Value& v) { t.cfg.film_pressure = v.boolean; }},
+      {.path = "numerics.dry_body_elements", .type = T::Boolean, .default_text = "true",
+       .description = "a body's surface elements take part in the boundary terms only where "
+                      "fluid particles stand in front of them within 0.75-1.25 dx (faded); false: "
+                      "every element within a particle's kernel support acts as a wall in contact",
+       .set = [](Target& t, const Value& v) { t.cfg.dry_body_elements = v.boolean; }},
       {.path = "numerics.wall_gap_closure", .type = T::Number, .default_text = "0",
        .description = "coefficient kappa of the wall gap closure: fluid particles of the first "
                       "row that sit farther than dx/2 from a wall move towards it at up to kappa c0 "

@@ -250,6 +250,7 @@ void Solver::build_neighbours() {
       assert(pair_j_[pair_reverse_[k]] == i);
     }
   }
+  compute_element_contact();
   compute_wall_factors();
 }
 

@@ -61,6 +61,9 @@ void Solver::compute_wall_factors() {
     wall_omega_[i] = 0.0;
     wall_mirrored_[i] = 0;
     if (k0 == k1) continue;
+    // dry body elements (dry_elements.hpp) take no part: weights scaled before the fit
+    if (any_dry_element_)
+      for (std::size_t k = k0; k < k1; ++k) wall_w_[k] *= element_contact_[wall_b_[k]];
     // one pass over the pairs: gamma_i and the pair part of T_i (wall renormalisation)
     Vec3 gamma = Vec3::Zero();
     Mat3 t_pairs = Mat3::Zero();

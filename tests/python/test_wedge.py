@@ -3,9 +3,11 @@
 
 Reference: Zhao et al. (1997) drop test (read by eye, +-250 N on the section force,
 +-0.05 m/s); data/reference/README.md suggests comparing F and V(t) within about +-15 %.
-Measured at dx = 0.01 m: peak 30.9-31.4 kN/m on a plateau from 10 to 12 ms (measured 25.75
-kN/m at 14.5 ms, +20 %), L2 velocity error 0.087, L2 force error 0.54 (0.31 at dx = 0.005 m;
-full numbers in docs/validation.md)."""
+Measured at dx = 0.01 m with the dry body elements (sph_ale/dry_elements.hpp, the default
+since 2026-12-17, fifth session): peak 27.9 kN/m at 12.5 ms (measured 25.75 kN/m at 14.5 ms,
++8 %), L2 force error 0.28, L2 velocity error 0.059; before them (every element within the
+kernel support a wall in contact) 30.9 kN/m at 10.1 ms, L2 0.54 and 0.088. Full numbers and
+the other resolutions in docs/validation.md."""
 import numpy as np
 import pytest
 
@@ -36,11 +38,20 @@ def test_velocity_l2_error_below_0_10(drop):
     assert wedge.errors(t, f, v)["L2_velocity"] < 0.10
 
 
-def test_peak_force_within_25_percent_of_zhao(drop):
+def test_peak_force_within_15_percent_of_zhao(drop):
+    """The reference's suggested tolerance (+-15 %); measured +8 % at 12.5 ms (+20 % at
+    10.1 ms before the dry body elements)."""
     _, t, f, v, _ = drop
     r = wedge.errors(t, f, v)
-    assert r["peak_force_N_per_m"] == pytest.approx(r["reference_peak_force_N_per_m"], rel=0.25)
-    assert 0.008 < r["peak_time_s"] < 0.017
+    assert r["peak_force_N_per_m"] == pytest.approx(r["reference_peak_force_N_per_m"], rel=0.15)
+    assert 0.010 < r["peak_time_s"] < 0.017
+
+
+def test_force_l2_error_below_0_35(drop):
+    """Paper eq. 13 on the force at dx = 0.01 m: measured 0.28 (0.54 before the dry body
+    elements; the issue's 0.10 is asked at dx = 2 mm, docs/validation.md)."""
+    _, t, f, v, _ = drop
+    assert wedge.errors(t, f, v)["L2_force"] < 0.35
 
 
 def test_force_drops_after_flow_separation(drop):

@@ -98,6 +98,11 @@ struct SimConfig {
   // its buoyancy within 0.2 % instead of -1.8 % (docs/validation.md, item 5).
   bool free_surface_images = true;
   bool film_pressure = true;  // pressure in unresolved films between solids (film_pressure.hpp)
+  // Body elements take part in the boundary terms only where the fluid touches them
+  // (dry_elements.hpp). On by default since 2026-12-17 (fifth session): the wedge's L2 force
+  // error 0.54 -> 0.29 at dx 0.01 m; false = the earlier scheme (every element in a
+  // particle's support is a wall in contact).
+  bool dry_body_elements = true;
   // Wall gap closure (wall_gap_closure.hpp): first-row particles farther than dx/2 from
   // a wall move towards it at up to kappa c0 (ALE transport velocity). kappa; 0 = off
   // (the Lagrangian scheme).

@@ -174,6 +174,7 @@ class Solver {
   double bounded_pressure_increment(std::size_t i, double dp) const {
     return std::abs(dp) > p_spread_[i] ? std::copysign(p_spread_[i], dp) : dp;
   }
+  void compute_element_contact();  // solver_dry_elements.cpp
   void compute_wall_factors();
   void add_open_boundaries();
   void apply_open_boundaries();
@@ -233,6 +234,9 @@ class Solver {
   std::vector<Vec3> shift_grad_c_, shift_dr_;  // particle shifting: grad C and the shift
   std::vector<double> shift_volume_;  // particle shifting: volume at the new position
   std::vector<unsigned char> shift_surface_;  // particle shifting: 1 at the free surface
+  std::vector<double> element_contact_;  // phi_b of dry_elements.hpp, 1 for walls
+  std::vector<double> contact_scratch_;
+  bool any_dry_element_ = false;
   std::vector<double> element_weight_;  // N_b = sum_j 2 w_j W~_bj of the last stage
   std::vector<double> element_load_pressure_;  // pressure of each element's fluid load
   FilmPressureStats film_;
