@@ -231,15 +231,22 @@ void Solver::compute_element_loads() {
   // docs/bodies.md). Particles in a tank are in front of every wall: the same sums there.
   SurfaceElements& E = elements_;
   const Particles& P = particles_;
+  // (faded over the last dx/4 behind the plane: a jump turned round-off differences
+  // between MPI decompositions into different body trajectories)
   const bool front_only = config_.wall_renormalisation;
+  const double fade = 1.0 / (0.25 * config_.dx);
   std::fill(E.pressure.begin(), E.pressure.end(), 0.0);
   std::fill(E.pressure_shepard.begin(), E.pressure_shepard.end(), 0.0);  // holds the weights first
   for (std::size_t i = 0; i < owned(); ++i)
     for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
       const std::size_t b = wall_b_[k];
-      if (front_only && !((P.x[i] - E.x[b]).dot(E.n[b]) > 0.0)) continue;
-      E.pressure[b] += 2.0 * P.w[i] * wall_pstar_[k] * wall_w_[k];
-      E.pressure_shepard[b] += 2.0 * P.w[i] * wall_w_[k];
+      double weight = wall_w_[k];
+      if (front_only) {
+        const double dn = (P.x[i] - E.x[b]).dot(E.n[b]);
+        if (!(dn > 0.0)) weight *= std::max(0.0, 1.0 + dn * fade);
+      }
+      E.pressure[b] += 2.0 * P.w[i] * wall_pstar_[k] * weight;
+      E.pressure_shepard[b] += 2.0 * P.w[i] * weight;
     }
   // The reaction of the mirror images' wall-normal force (compute_wall_factors) as a
   // pressure on the particle's elements, shared in proportion to s_b W~_ib:

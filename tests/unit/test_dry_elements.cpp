@@ -19,6 +19,7 @@ TEST(DryElements, ContactWeightOfOneParticle) {
   EXPECT_NEAR(contact_weight(0.5, 0.875), 0.5, 1e-15);
   EXPECT_EQ(contact_weight(0.5, 1.0), 0.0);
   EXPECT_EQ(contact_weight(-0.5, 0.0), 1.0);  // penetrated, or squeezed in a film: contact
+  EXPECT_NEAR(contact_weight(-0.75, 0.0), 0.5, 1e-15);
   EXPECT_EQ(contact_weight(-1.0, 0.0), 0.0);  // a dx behind the plane: another face's
 }
 

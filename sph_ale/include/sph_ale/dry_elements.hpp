@@ -11,7 +11,7 @@
 // 14.5 ms, L2 0.54 at dx 0.01 m; docs/bodies.md). Here an element is wet in proportion to
 // the fluid directly in front of it,
 //   phi_b = min(1, sum_i s(d_i; 0.75 dx, 1.25 dx) s(l_i; 0.75 dx, 1 dx)),
-// over the particles with d_i = (x_i - x_b).n_b > -dx (contact_weight), l_i their lateral
+// over the particles with d_i = (x_i - x_b).n_b > -dx (faded from -dx/2, contact_weight), l_i their lateral
 // offset and s(x; a, b) the linear ramp from 1 at x <= a to 0 at x >= b (the first row of a
 // lattice sits at dx/2; in 3D a lattice column is at most dx/sqrt(2) away laterally); every
 // particle's weights of element b are multiplied by phi_b before the consistency fit: a
@@ -28,13 +28,14 @@ inline double dry_ramp(double x, double full, double none) {
 }
 
 // One particle's contribution to the contact of an element, from its normal distance and
-// lateral offset in units of dx. A particle up to one dx behind the element's plane is in
-// contact too (it has penetrated the body, or is squeezed in a film under it: without it
+// lateral offset in units of dx. A particle up to half a dx behind the element's plane is
+// in contact too (it has penetrated the body, or is squeezed in a film under it: without it
 // the element went dry and let the heavy square land on such particles, which then left
-// through the bed); deeper behind it, it belongs to another face.
+// through the bed), faded out to one dx behind; deeper, it belongs to another face.
 inline double contact_weight(double normal_dx, double lateral_dx) {
-  if (!(normal_dx > -1.0)) return 0.0;
-  return dry_ramp(normal_dx, 0.75, 1.25) * dry_ramp(lateral_dx, 0.75, 1.0);
+  // continuous in both (a jump turned round-off differences between MPI decompositions
+  // into different trajectories)
+  return dry_ramp(normal_dx, 0.75, 1.25) * dry_ramp(-normal_dx, 0.5, 1.0) * dry_ramp(lateral_dx, 0.75, 1.0);
 }
 
 }  // namespace sph_ale
