@@ -1,4 +1,4 @@
-// Solver: wetness of body elements (sph_ale/dry_elements.hpp), evaluated after the
+// Solver: contact fraction of body elements (sph_ale/dry_elements.hpp), evaluated after the
 // neighbour lists of each stage and applied to the wall weights before the consistency fit.
 #include <algorithm>
 #include <cmath>
@@ -33,10 +33,11 @@ void Solver::compute_element_contact() {
       if (!E.owner_is_body[E.owner[b]]) continue;
       const Vec3 d = P.x[i] - E.x[b];
       const double dn = d.dot(E.n[b]);
-      if (!(dn * inv_dx > -1.0) || dn * inv_dx >= 1.25) continue;  // contact_weight is 0 there
+      const double normal_dx = dn * inv_dx;
+      if (!(normal_dx > -1.0) || normal_dx >= 1.25) continue;  // contact_weight is 0 there
       // on a grid of 2^-20: the sum is exact in any order, so ranks that split the
       // particles differently get the same contact bit for bit
-      element_contact_[b] += std::round(contact_weight(dn * inv_dx, (d - dn * E.n[b]).norm() * inv_dx) * kGrid) / kGrid;
+      element_contact_[b] += std::round(contact_weight(normal_dx, (d - dn * E.n[b]).norm() * inv_dx) * kGrid) / kGrid;
     }
   // ranks add the parts of their own particles (collective: every rank, every stage)
   if (element_reduction_) {

@@ -229,10 +229,10 @@ void Solver::compute_element_loads() {
   // behind the plane reads the fluid on another face (its pressure extrapolated through
   // the corner: a fixed square in still water read 5.7 % under its buoyancy with them,
   // docs/bodies.md). Particles in a tank are in front of every wall: the same sums there.
+  // Those behind it are faded out over dx/4 (a jump turned round-off differences between
+  // MPI decompositions into different body trajectories).
   SurfaceElements& E = elements_;
   const Particles& P = particles_;
-  // (faded over the last dx/4 behind the plane: a jump turned round-off differences
-  // between MPI decompositions into different body trajectories)
   const bool front_only = config_.wall_renormalisation;
   const double fade = 1.0 / (0.25 * config_.dx);
   std::fill(E.pressure.begin(), E.pressure.end(), 0.0);

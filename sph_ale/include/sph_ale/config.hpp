@@ -100,7 +100,7 @@ struct SimConfig {
   bool film_pressure = true;  // pressure in unresolved films between solids (film_pressure.hpp)
   // Body elements take part in the boundary terms only where the fluid touches them
   // (dry_elements.hpp). On by default since 2026-12-17 (fifth session): the wedge's L2 force
-  // error 0.54 -> 0.29 at dx 0.01 m; false = the earlier scheme (every element in a
+  // error 0.54 -> 0.28 at dx 0.01 m; false = the earlier scheme (every element in a
   // particle's support is a wall in contact).
   bool dry_body_elements = true;
   // Wall gap closure (wall_gap_closure.hpp): first-row particles farther than dx/2 from

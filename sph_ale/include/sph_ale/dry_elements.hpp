@@ -10,9 +10,9 @@
 // entry force ran ahead of the measurement (Zhao et al. 1997: peak at 10 ms instead of
 // 14.5 ms, L2 0.54 at dx 0.01 m; docs/bodies.md). Here an element is wet in proportion to
 // the fluid directly in front of it,
-//   phi_b = min(1, sum_i s(d_i; 0.75 dx, 1.25 dx) s(l_i; 0.75 dx, 1 dx)),
-// over the particles with d_i = (x_i - x_b).n_b > -dx (faded from -dx/2, contact_weight), l_i their lateral
-// offset and s(x; a, b) the linear ramp from 1 at x <= a to 0 at x >= b (the first row of a
+//   phi_b = min(1, sum_i s(d_i; 0.75 dx, 1.25 dx) s(-d_i; 0.5 dx, 1 dx) s(l_i; 0.75 dx, 1 dx)),
+// d_i = (x_i - x_b).n_b the particle's normal distance (behind the plane down to -dx:
+// contact_weight), l_i its lateral offset and s(x; a, b) the linear ramp from 1 at x <= a to 0 at x >= b (the first row of a
 // lattice sits at dx/2; in 3D a lattice column is at most dx/sqrt(2) away laterally); every
 // particle's weights of element b are multiplied by phi_b before the consistency fit: a
 // particle facing only dry elements is a free-surface particle. The sum is over owned
