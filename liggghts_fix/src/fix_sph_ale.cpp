@@ -389,7 +389,12 @@ std::vector<char> FixSphAle::owned_elements() const {
 
 // Before LIGGGHTS acquires its ghost atoms (first run under mpirun): the ghost cutoff must
 // reach every sphere whose surface comes within a kernel support of the sub-box, with the
-// neighbour skin as the most any atom moves before LIGGGHTS re-acquires them.
+// neighbour skin as the most any atom moves before LIGGGHTS re-acquires them. For atoms
+// with a radius LIGGGHTS sends as ghosts only those with centres within cutghost/2 +
+// skin/2 + their own radius of the sub-box (Comm::setup's slabs and Comm::decide, its
+// granular optimisation), so the cutoff is 2 support + skin there: with r + support +
+// skin a disk 0.039 m from the cut (0.0125 m radius, support 0.03 m) was dropped from the
+// ghosts while a particle 0.027 m from its surface needed it (tests/python/test_liggghts_mpi.py).
 void FixSphAle::setup_pre_exchange() {
   if (solver_ || comm->nprocs == 1) return;
   prepare_config();
@@ -407,7 +412,7 @@ void FixSphAle::setup_pre_exchange() {
   // granular pair cutoffs are the sum of the largest radii (of atoms or particle templates)
   body_radius_limit_ = std::max(rmax, 0.5 * (neighbor->cutneighmax - neighbor->skin));
   const double support = sph_ale::WendlandC2(config_.dimension, config_.h()).support();
-  const double need = body_radius_limit_ + support + neighbor->skin;
+  const double need = std::max(2.0 * support, body_radius_limit_ + support) + neighbor->skin;
   if (comm->cutghostuser < need) comm->cutghostuser = need;
 }
 

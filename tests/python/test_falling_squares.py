@@ -50,16 +50,17 @@ def test_light_square_turns_corner_down(runs):
 
 
 def test_light_square_tilt_within_3_deg(runs):
-    """Measured: 44.0 deg over 3-4 s at dx = 0.02 m with the dry body elements (the default
-    since 2026-12-17, fifth session; 43.6 deg before them, 41.7 deg with a first version of
-    them: the landing is sensitive, the square still rocks); 40.5 deg over 5-6 s at dx 0.01 m
+    """Measured: 44.1 deg over 3-4 s at dx = 0.02 m (2026-12-18; 44.0 with the dry body
+    elements of 2026-12-17, fifth session, before the wall clusters were seeded by weight;
+    43.6 deg before them, 41.7 deg with a first version of them: the landing is sensitive,
+    the square still rocks); 40.5 deg over 5-6 s at dx 0.01 m
     (40.7 before)."""
     b, m = last_second(runs[500])
     assert abs(np.abs(squares.tilt_deg(b["angle_deg"][m])).mean() - 45.0) < 3.0
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "floats on the cushion its landing leaves: draft -13.4 % at dx 0.02 m over 3-4 s with the "
+    "floats on the cushion its landing leaves: draft -13.3 % at dx 0.02 m over 3-4 s with the "
     "dry body elements (-33.4 % before; fluid clearance 1.21 dx, 1.79 before), -13.4 % at dx 0.01 m "
     "over 5-6 s (-19.3 % before)"))
 def test_light_square_archimedes_draft_within_2_percent(runs):
@@ -80,9 +81,10 @@ def test_neutral_square_stays_submerged_nearly_at_rest(runs):
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "with numerics.free_surface_images (the default since 2026-12-17) the square released at "
-    "x = 0.25 m lodges near the left wall tilted 11 deg, still moving (up to 0.046 m/s in the "
-    "last second; with the dry body elements of 2026-12-17, fifth session): contact 6.7 N/m over 3-4 s "
-    "(29.1 before them, lodged against the right wall; 97.9 N/m, flat, at rest, without the key); "
+    "x = 0.25 m lands near the left wall (x = 0.11 m) tilted 12.6 deg, still moving (up to "
+    "0.15 m/s in the last second; 2026-12-18, the wall clusters seeded by weight): contact "
+    "82.7 N/m over 3-4 s (6.7 seeded in list order, 29.1 before the dry body elements, lodged "
+    "against the right wall; 97.9 N/m, flat, at rest, without the key); "
     "released at six places it read within 2 % in none with the key and in one (this one) "
     "without: mean |error| 58 / 61 % (docs/bodies.md)"))
 def test_heavy_square_rests_on_the_bed(runs):
@@ -94,8 +96,9 @@ def test_heavy_square_rests_on_the_bed(runs):
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "contact 6.7 N/m against 98.1 with the dry body elements (29.1 before them) and "
-    "numerics.free_surface_images: the square lodges tilted near a wall; 97.9 N/m without the "
+    "contact 82.7 N/m (-15.7 %) against 98.1 on 2026-12-18 (6.7 with the wall clusters seeded "
+    "in list order, 29.1 before the dry body elements) with numerics.free_surface_images: the "
+    "square lands tilted near a wall, still moving; 97.9 N/m without the "
     "images, from this release only (docs/bodies.md, six releases)"))
 def test_heavy_square_contact_force_balances_submerged_weight(runs):
     """Measured 97.9 N/m (-0.2 %) over 3-4 s at dx 0.02 without numerics.free_surface_images
@@ -107,8 +110,9 @@ def test_heavy_square_contact_force_balances_submerged_weight(runs):
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "landing history: released at x = 0.4 m the square lands tilted 25 deg at x = 0.10 m, "
-    "contact 54.2 N/m (-45 %) with the dry body elements (107.7 N/m, +10 %, tilted 31 deg at "
+    "landing history: released at x = 0.4 m the square is still moving at 3-4 s (up to 0.42 m/s, "
+    "tilted 27 deg near x = 0.15 m, contact 0 N/m on 2026-12-18; with the wall clusters seeded "
+    "in list order it landed tilted 25 deg at x = 0.10 m, contact 54.2 N/m; 107.7 N/m, +10 %, tilted 31 deg at "
     "x = 0.36 m before them) and numerics.free_surface_images; without the images it lands 1.8 "
     "dx from the left wall, held by the fluid (193.8 N/m, contact 3.7 N/m), the disordered "
     "fluid beside its lower half at 1.2-1.26 x hydrostatic (docs/bodies.md)"))

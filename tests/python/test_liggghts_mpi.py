@@ -16,11 +16,16 @@ between ranks that hold the same element. The two ranks split the domain with th
 
 Tolerance: the runs differ only by the order of floating-point sums (each rank adds its
 own particles' parts), so positions agree to round-off amplified by the dynamics; the
-measured deviations are 1e-15 m (sphere) and 2e-11 m (disks at 0.4 s; before the
-clusters of wall normals were seeded in a canonical order, a different element numbering
-on the ranks gave 1.5 cm). Asserted: 1e-9 m, 4e-8 of the disk diameter (the disks: a
-strict xfail since the dry body elements, see the test). The LIGGGHTS DEM
-alone is bit-for-bit the same on 1 and 2 ranks for this script.
+measured deviations are 1e-15 m (sphere) and 5e-13 m (disks at 0.3 s, 8e-11 m at 0.4 s).
+Two causes of larger ones were found this way: the clusters of wall normals were seeded
+in list order, which follows the atoms' tags, and LIGGGHTS numbers atoms in the ranks'
+creation order (1.5 cm before the order was made canonical; with the dry body elements,
+whose zero-weight elements took up the seeds, 6.5e-3 m at 0.3 s, until the clusters were
+seeded by weight); and the ghost cutoff was too short for LIGGGHTS' granular ghost slabs
+(cutghost/2 + skin/2 + radius), so a disk 0.039 m from the cut was missing on the other
+rank while its fluid was 0.027 m from it (7e-9 m at 0.3 s). Asserted: 1e-9 m, 4e-8 of the
+disk diameter. The LIGGGHTS DEM alone is bit-for-bit the same on 1 and 2 ranks for this
+script.
 """
 import json
 from pathlib import Path
@@ -85,12 +90,6 @@ def test_floating_sphere_two_ranks_match_one(floating):
     assert 20.0 < fa[2] < 60.0
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "with the dry body elements (sph_ale/dry_elements.hpp, the default since 2026-12-17, fifth "
-    "session) the 1- and 2-rank runs agree to 1.4e-15 m up to 0.15 s, then part: 1.3e-4 m at "
-    "0.2 s, 6.5e-3 m at 0.3 s (2.4e-11 m before them). The contact sums are exact in any order "
-    "(a 2^-20 grid) and the floating sphere still agrees to 1e-9 m; the cause is not found "
-    "(with numerics.dry_body_elements = false it passes)"))
 def test_many_disks_two_ranks_match_one(disks):
     (sa, a, ma), (sb, b, mb) = disks[1], disks[2]
     dev = np.hypot(a["x"] - b["x"], a["y"] - b["y"]).max(axis=1)
