@@ -350,12 +350,18 @@ std::vector<Kinematics> FixSphAle::sync_bodies() {
   return now;
 }
 
-// Global identity of each element, the same on every rank that holds it, and ordered as
-// the elements are on one rank (walls, meshes, bodies by tag), which is the order each
-// particle visits its elements in (Solver::set_element_order), on any number of ranks:
+// Global identity of each element, the same on every rank that holds it; its order is the
+// order each particle visits its elements in (Solver::set_element_order), which seeds the
+// clusters of wall normals of the consistency fit:
 //   scene walls (identical on every rank): index
 //   mesh walls:  bit 62 | mesh << 54 | LIGGGHTS triangle id << 20 | element in triangle
-//   bodies:      bit 63 | atom tag << 24 | element in body
+//   bodies:      bit 63 | element in body << 32 | atom tag
+// Bodies are ordered by element number first: LIGGGHTS numbers atoms in each rank's
+// creation order, so with the tag first a particle between two disks listed their elements
+// in another order on 1 and 2 ranks and clustered them differently (the many disks parted
+// at 0.167 s); elements with the same number on equal spheres have the same normal (the
+// fix's spheres do not turn their elements), so the order left to the tags does not change
+// a cluster.
 void FixSphAle::update_element_keys() {
   const sph_ale::SurfaceElements& E = solver_->elements();
   element_keys_.resize(E.size());
@@ -373,7 +379,7 @@ void FixSphAle::update_element_keys() {
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     const std::size_t first = bodies_.first_element(b);
     for (std::size_t j = 0; j < bodies_.element_count(b); ++j) {
-      element_keys_[first + j] = (std::uint64_t(1) << 63) | (std::uint64_t(tag_of_body_[b]) << 24) | j;
+      element_keys_[first + j] = (std::uint64_t(1) << 63) | (std::uint64_t(j) << 32) | std::uint64_t(tag_of_body_[b]);
       element_skip_[first + j] = !bodies_.active(b);
     }
   }

@@ -85,45 +85,36 @@ void Solver::compute_wall_factors() {
       }
       return best;
     };
-    // Seeds: the heaviest element (s_b W_ib) whose normal is more than 25 deg from every
-    // axis so far, until kMaxClusters; each element then joins the nearest axis. Seeded by
-    // weight, not by list order: the order of a particle's elements follows their keys,
-    // and LIGGGHTS numbers atoms by the ranks' creation order, so seeding in list order
-    // clustered a particle between two disks differently on 1 and 2 ranks (and dry
-    // elements, of weight 0, took up the seeds). Weights within 1e-9 of each other (mirror-
-    // symmetric elements, equal up to round-off) keep the list order.
-    while (nc < kMaxClusters) {
-      double best_sw = 0.0;
-      std::size_t seed = k1;
-      for (std::size_t k = k0; k < k1; ++k) {
-        const std::size_t b = wall_b_[k];
-        const double sw = elements_.area[b] * wall_w_[k];
-        if (!(sw > best_sw * (1.0 + 1e-9))) continue;  // near-ties (mirror-symmetric elements): list order
-        double best_dot;
-        nearest_cluster(elements_.n[b], best_dot);
-        if (nc > 0 && best_dot >= 0.9) continue;
-        best_sw = sw;
-        seed = k;
+    // Clusters are seeded in the particle's list order (element keys: the same on every
+    // rank and for neighbouring particles, so neighbours share their cluster axes), by
+    // elements that carry weight only: a dry body element (weight 0) took up one of the
+    // kMaxClusters seeds, and with its key order depending on LIGGGHTS' atom tags the
+    // clusters differed between 1 and 2 ranks (docs/validation.md, many disks). Seeding by
+    // weight instead (the heaviest first) made neighbours' axes differ: a floating sphere
+    // (920 kg/m^3, d = 6 dx) sat 10.9 % high instead of 2.0 %.
+    auto cluster_of = [&](const Vec3& nb, bool wet) {
+      double best_dot;
+      const int best = nearest_cluster(nb, best_dot);
+      if (wet && (best_dot < 0.9 || nc == 0) && nc < kMaxClusters) {
+        axis[nc] = nb;
+        beta[nc].setZero();
+        return nc++;
       }
-      if (seed == k1) break;
-      axis[nc] = elements_.n[wall_b_[seed]];
-      beta[nc].setZero();
-      ++nc;
-    }
-    // only dry elements: a free-surface particle (no wall terms; the weights are zero)
-    if (nc == 0) continue;
+      return best;
+    };
+    // first pass: cluster ids are recomputed identically in the second pass
     Vec3 centre[kMaxClusters];
     for (Vec3& x : centre) x.setZero();
     double weight[kMaxClusters] = {};
     for (std::size_t k = k0; k < k1; ++k) {
       const std::size_t b = wall_b_[k];
-      double best_dot;
-      const int c = nearest_cluster(elements_.n[b], best_dot);
       const double sw = elements_.area[b] * wall_w_[k];
+      const int c = cluster_of(elements_.n[b], sw > 0.0);
       beta[c] += sw * elements_.n[b];
       centre[c] += sw * elements_.x[b];
       weight[c] += sw;
     }
+    if (nc == 0) continue;  // only dry elements: a free-surface particle (its weights are zero)
     Eigen::Matrix4d G = Eigen::Matrix4d::Identity();
     Eigen::Vector4d r = Eigen::Vector4d::Ones();
     double trace = 0.0;

@@ -50,8 +50,8 @@ def test_light_square_turns_corner_down(runs):
 
 
 def test_light_square_tilt_within_3_deg(runs):
-    """Measured: 44.1 deg over 3-4 s at dx = 0.02 m (2026-12-18; 44.0 with the dry body
-    elements of 2026-12-17, fifth session, before the wall clusters were seeded by weight;
+    """Measured: 44.1 deg over 3-4 s at dx = 0.02 m (2026-12-18, dry elements no longer seed
+    the clusters of wall normals; 44.0 with the dry body elements of 2026-12-17, fifth session;
     43.6 deg before them, 41.7 deg with a first version of them: the landing is sensitive,
     the square still rocks); 40.5 deg over 5-6 s at dx 0.01 m
     (40.7 before)."""
@@ -81,10 +81,10 @@ def test_neutral_square_stays_submerged_nearly_at_rest(runs):
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "with numerics.free_surface_images (the default since 2026-12-17) the square released at "
-    "x = 0.25 m lands near the left wall (x = 0.11 m) tilted 12.6 deg, still moving (up to "
-    "0.15 m/s in the last second; 2026-12-18, the wall clusters seeded by weight): contact "
-    "82.7 N/m over 3-4 s (6.7 seeded in list order, 29.1 before the dry body elements, lodged "
-    "against the right wall; 97.9 N/m, flat, at rest, without the key); "
+    "x = 0.25 m is still moving near the left wall at 3-4 s (x = 0.16 m, tilted 6.5 deg, up to "
+    "0.29 m/s; 2026-12-18, dry elements no longer seed the wall clusters): contact 0 N/m over "
+    "3-4 s (6.7 N/m the day before, 29.1 before the dry body elements, lodged against the right "
+    "wall; 97.9 N/m, flat, at rest, without the key); "
     "released at six places it read within 2 % in none with the key and in one (this one) "
     "without: mean |error| 58 / 61 % (docs/bodies.md)"))
 def test_heavy_square_rests_on_the_bed(runs):
@@ -96,9 +96,9 @@ def test_heavy_square_rests_on_the_bed(runs):
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "contact 82.7 N/m (-15.7 %) against 98.1 on 2026-12-18 (6.7 with the wall clusters seeded "
-    "in list order, 29.1 before the dry body elements) with numerics.free_surface_images: the "
-    "square lands tilted near a wall, still moving; 97.9 N/m without the "
+    "contact 0 N/m against 98.1 on 2026-12-18, still moving (6.7 N/m the day before, 29.1 before "
+    "the dry body elements) with numerics.free_surface_images: the square lands tilted near a "
+    "wall; 97.9 N/m without the "
     "images, from this release only (docs/bodies.md, six releases)"))
 def test_heavy_square_contact_force_balances_submerged_weight(runs):
     """Measured 97.9 N/m (-0.2 %) over 3-4 s at dx 0.02 without numerics.free_surface_images
@@ -110,9 +110,8 @@ def test_heavy_square_contact_force_balances_submerged_weight(runs):
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "landing history: released at x = 0.4 m the square is still moving at 3-4 s (up to 0.42 m/s, "
-    "tilted 27 deg near x = 0.15 m, contact 0 N/m on 2026-12-18; with the wall clusters seeded "
-    "in list order it landed tilted 25 deg at x = 0.10 m, contact 54.2 N/m; 107.7 N/m, +10 %, tilted 31 deg at "
+    "landing history: released at x = 0.4 m the square lands tilted 30 deg at x = 0.14 m, "
+    "contact 54.9 N/m (-44 %) on 2026-12-18 (54.2 N/m the day before; 107.7 N/m, +10 %, tilted 31 deg at "
     "x = 0.36 m before them) and numerics.free_surface_images; without the images it lands 1.8 "
     "dx from the left wall, held by the fluid (193.8 N/m, contact 3.7 N/m), the disordered "
     "fluid beside its lower half at 1.2-1.26 x hydrostatic (docs/bodies.md)"))

@@ -5,10 +5,10 @@ LIGGGHTS atom through fix sph/ale and as a standalone rigid body on the same sce
 Target (issue 4, "the same falling sphere as a LIGGGHTS atom and as a standalone rigid
 body: trajectories within 1 %"), here with the fluid flowing in and out: max
 |x - x_standalone| within 1 % of the drift, with the fix's default coupling (every 1: one
-fluid step per DEM step, the paper's rule; measured 0.36 % over 1 s on 2026-12-18). The
-sub-cycled coupling (every 4) adds its own error: 1.09 % (0.60 % before the clusters of
-wall normals were seeded by weight; test_liggghts_fix.py pins every 1 / 4 / 16 on the
-falling disk). Under `mpirun -np 2` (LIGGGHTS cuts the channel at x = 1 m, inflow and
+fluid step per DEM step, the paper's rule; measured 0.40 % over 1 s on 2026-12-18). The
+sub-cycled coupling (every 4) adds its own error: 1.87 % (0.60 % before dry body elements
+stopped seeding the clusters of wall normals; test_liggghts_fix.py pins every 1 / 4 / 16 on
+the falling disk). Under `mpirun -np 2` (LIGGGHTS cuts the channel at x = 1 m, inflow and
 outflow on different ranks) the every-4 run gives the same trajectory as on one rank
 (measured: 4e-11 m at 1 s).
 """

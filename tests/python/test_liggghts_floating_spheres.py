@@ -17,7 +17,7 @@ below the free surface, measured far from the sphere, displaces the sphere's mas
 sinking one rests on the mesh bottom with the contact force (rho_s - rho_w) g V within
 2 %. At d = 4 dx both are missed (strict xfails below, with the measured numbers): the
 fluid keeps a gap from moving bodies (docs/bodies.md; the scene's wall gap closure narrows
-it: drafts -13.3 / -20.5 % at 4 dx (2026-12-18; -8.8 / -6.3 % before the dry body elements), -21 / -13 %
+it: drafts -13.0 / -15.1 % at 4 dx (2026-12-18; -8.8 / -6.3 % before the dry body elements), -21 / -13 %
 before the mirror images at the tank's edges, -35 / -23 % without the closure; -8.4 / -1.7 % at 6 dx, not re-run), so the
 spheres float high, and no fluid stays under the resting sphere near its contact point: the film
 pressure (sph_ale/film_pressure.hpp) puts the pressure of the fluid around it there, which
@@ -140,28 +140,27 @@ def test_resting_sphere_force_balance(runs):
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "d = 4 dx: floats high, draft 0.0867 m vs Archimedes 0.100 m (-13.3 % on 2026-12-18; -13.0 % "
-    "with the dry body elements before the weight-seeded wall clusters, -8.8 % before the dry "
-    "body elements; -21 % before the mirror images at the tank's edges, -35 % without the wall "
-    "gap closure; +2.9 % at d = 6 dx, not re-run)"))
+    "d = 4 dx: floats high, draft 0.087 m vs Archimedes 0.100 m (-13.0 % with the dry body "
+    "elements, measured 2026-12-18 before dry elements stopped seeding the wall clusters; -8.8 % "
+    "before the dry body elements; -21 % before the mirror images at the tank's edges, -35 % "
+    "without the wall gap closure; +3.0 % at d = 6 dx)"))
 def test_draft_500_within_2_percent(runs):
     assert runs[500]["draft"]["draft"] == pytest.approx(runs[500]["draft"]["archimedes"], rel=0.02)
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "d = 4 dx: floats high, draft 0.131 m vs Archimedes 0.165 m (-20.5 % on 2026-12-18, the "
-    "level read 1 cm lower than the run before; -13.7 % with the dry body elements before the "
-    "weight-seeded wall clusters, -6.3 % before the dry body elements; -23 % without the wall "
-    "gap closure; +1.9 % at d = 6 dx, not re-run)"))
+    "d = 4 dx: floats high, draft 0.140 m vs Archimedes 0.165 m (-15.1 % on 2026-12-18; -13.7 % "
+    "before dry elements stopped seeding the wall clusters, -6.3 % before the dry body elements; "
+    "-23 % without the wall gap closure; -4.6 % at d = 6 dx)"))
 def test_draft_920_within_2_percent(runs):
     assert runs[920]["draft"]["draft"] == pytest.approx(runs[920]["draft"]["archimedes"], rel=0.02)
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "d = 4 dx: contact force 33.1 N vs submerged weight 41.1 N (-19.5 % on 2026-12-18; 33.5 N "
-    "with the dry body elements before the weight-seeded wall clusters, 30.1 N before the dry "
-    "body elements) with the film pressure under "
-    "the sphere (+33 % without it): the fluid force 49.2 N over-reads the buoyancy, the "
+    "d = 4 dx: contact force 35.9 N vs submerged weight 41.1 N (-12.7 % on 2026-12-18; 33.5 N "
+    "before dry elements stopped seeding the wall clusters, 30.1 N before the dry body "
+    "elements) with the film pressure under "
+    "the sphere (+33 % without it): the fluid force 46.2 N over-reads the buoyancy, the "
     "pressure around the sphere 1.17-1.25 x hydrostatic"))
 def test_contact_force_balances_submerged_weight_within_2_percent(runs):
     r = runs[2000]

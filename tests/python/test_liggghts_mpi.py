@@ -16,12 +16,12 @@ between ranks that hold the same element. The two ranks split the domain with th
 
 Tolerance: the runs differ only by the order of floating-point sums (each rank adds its
 own particles' parts), so positions agree to round-off amplified by the dynamics; the
-measured deviations are 1e-15 m (sphere) and 5e-13 m (disks at 0.3 s, 8e-11 m at 0.4 s).
-Two causes of larger ones were found this way: the clusters of wall normals were seeded
-in list order, which follows the atoms' tags, and LIGGGHTS numbers atoms in the ranks'
+measured deviations are 1e-15 m (sphere) and 7e-13 m (disks at 0.3 s, 1.4e-11 m at 0.4 s).
+Two causes of larger ones were found this way: the clusters of wall normals are seeded in
+list order, which followed the atoms' tags, and LIGGGHTS numbers atoms in the ranks'
 creation order (1.5 cm before the order was made canonical; with the dry body elements,
-whose zero-weight elements took up the seeds, 6.5e-3 m at 0.3 s, until the clusters were
-seeded by weight); and the ghost cutoff was too short for LIGGGHTS' granular ghost slabs
+whose zero-weight elements took up the seeds, 6.5e-3 m at 0.3 s, until body keys put the
+element number first and dry elements stopped seeding); and the ghost cutoff was too short for LIGGGHTS' granular ghost slabs
 (cutghost/2 + skin/2 + radius), so a disk 0.039 m from the cut was missing on the other
 rank while its fluid was 0.027 m from it (7e-9 m at 0.3 s). Asserted: 1e-9 m, 4e-8 of the
 disk diameter. The LIGGGHTS DEM alone is bit-for-bit the same on 1 and 2 ranks for this

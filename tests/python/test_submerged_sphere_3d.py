@@ -33,10 +33,10 @@ def test_buoyancy_of_a_fixed_sphere_every_row_within_8_percent(fixed_sphere):
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "mean -2.5 % over 0.1 s on 2026-12-18, since the clusters of wall normals are seeded by "
-    "weight (-1.7 % seeded in list order; -1.8 % before the dry body elements and the front-only "
-    "loads; +0.14 % without numerics.free_surface_images, where the tank's contact-line error "
-    "compensated the sphere's own)"))
+    "mean -1.7 % over 0.1 s (2026-12-18; -1.8 % before the dry body elements and the front-only "
+    "loads; -2.5 % with the clusters of wall normals seeded by weight, tried that day; +0.14 % "
+    "without numerics.free_surface_images, where the tank's contact-line error compensated the "
+    "sphere's own)"))
 def test_buoyancy_of_a_fixed_sphere_within_1_percent(fixed_sphere):
     _, fz, _ = fixed_sphere
     assert fz.mean() == pytest.approx(1.0, rel=0.01)
