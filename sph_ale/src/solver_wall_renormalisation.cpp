@@ -75,6 +75,7 @@ void Solver::compute_wall_factors() {
     }
     Vec3 axis[kMaxClusters];
     Vec3 beta[kMaxClusters];
+    for (Vec3& v : beta) v.setZero();  // a dry element may add its zero before any seed
     int nc = 0;
     auto nearest_cluster = [&](const Vec3& nb, double& best_dot) {
       int best = 0;
