@@ -75,7 +75,6 @@ void Solver::compute_wall_factors() {
     }
     Vec3 axis[kMaxClusters];
     Vec3 beta[kMaxClusters];
-    for (Vec3& v : beta) v.setZero();  // a dry element may add its zero before any seed
     int nc = 0;
     auto nearest_cluster = [&](const Vec3& nb, double& best_dot) {
       int best = 0;
@@ -93,10 +92,10 @@ void Solver::compute_wall_factors() {
     // clusters differed between 1 and 2 ranks (docs/validation.md, many disks). Seeding by
     // weight instead (the heaviest first) made neighbours' axes differ: a floating sphere
     // (920 kg/m^3, d = 6 dx) sat 10.9 % high instead of 2.0 %.
-    auto cluster_of = [&](const Vec3& nb, bool wet) {
+    auto cluster_of = [&](const Vec3& nb) {
       double best_dot;
       const int best = nearest_cluster(nb, best_dot);
-      if (wet && (best_dot < 0.9 || nc == 0) && nc < kMaxClusters) {
+      if ((best_dot < 0.9 || nc == 0) && nc < kMaxClusters) {
         axis[nc] = nb;
         beta[nc].setZero();
         return nc++;
@@ -110,7 +109,8 @@ void Solver::compute_wall_factors() {
     for (std::size_t k = k0; k < k1; ++k) {
       const std::size_t b = wall_b_[k];
       const double sw = elements_.area[b] * wall_w_[k];
-      const int c = cluster_of(elements_.n[b], sw > 0.0);
+      if (!(sw > 0.0)) continue;  // dry: no seed, nothing to add
+      const int c = cluster_of(elements_.n[b]);
       beta[c] += sw * elements_.n[b];
       centre[c] += sw * elements_.x[b];
       weight[c] += sw;
