@@ -28,6 +28,7 @@ load average before each run and warns when something else was running.
     .venv/bin/python benchmarks/dambreak_speed.py --resolutions 0.04 0.02 --skip-liggghts
     .venv/bin/python benchmarks/dambreak_speed.py --reuse             # re-analyse only
     .venv/bin/python benchmarks/dambreak_speed.py --baseline-exe OLD/bin/sph-ale  # before/after
+    .venv/bin/python benchmarks/dambreak_speed.py --ours-cfl 0.6 0.8  # equal margins
 """
 from __future__ import annotations
 
@@ -250,21 +251,28 @@ def run_liggghts(dx: float, t_end: float, out: Path, args, extra_vars: dict) -> 
 
 # ----------------------------------------------------------------------------- ours run
 def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
-             exe: Path | None = None, code: str = "ours") -> dict:
+             exe: Path | None = None, code: str = "ours", cfl: float | None = None) -> dict:
     """Our driver at one dx and thread count; exe/code "baseline" run another build of
-    sph-ale (--baseline-exe) on the same settings, for before/after comparisons."""
+    sph-ale (--baseline-exe) on the same settings, for before/after comparisons; cfl set
+    numerics.cfl (None: the scene's, i.e. the default 0.6)."""
     exe = Path(exe or args.exe)
-    d = out / f"{code}_t{threads}_dx{fmt_dx(dx)}"
+    tag = "" if cfl is None else f"_cfl{cfl:g}"
+    d = out / f"{code}_t{threads}{tag}_dx{fmt_dx(dx)}"
     # the same sound speed in both codes (the LIGGGHTS input's c0), so the comparison is
     # of methods, not of weak-compressibility settings; --ours-set can override it
     sets = [f"numerics.dx={dx:g}", f"numerics.t_end={t_end:g}", f"fluid.c0={LIGGGHTS_C0:g}",
             f"output.interval={args.interval:g}", "output.vtk=false", *args.ours_set]
+    if cfl is not None:
+        sets.append(f"numerics.cfl={cfl:g}")
     cmd = [str(exe), "run", str(args.scene), "--out", str(d)]
     for s in sets:
         cmd += ["--set", s]
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     name = "sph-ale" if code == "ours" else "baseline"
-    rec = {"code": code, "label": f"{name} {threads} thread" + ("s" if threads > 1 else ""),
+    label = f"{name} {threads} thread" + ("s" if threads > 1 else "")
+    if cfl is not None:
+        label += f" cfl {cfl:g}"
+    rec = {"code": code, "label": label, "cfl": cfl,
            "dx": dx, "threads": threads, "mpi_ranks": 1, "dir": str(d),
            "command": f"OMP_NUM_THREADS={threads} " + " ".join(cmd)}
     summ = d / "summary.json"
@@ -349,10 +357,10 @@ def analyse(runs: list[dict], t_end: float) -> dict:
                                        / l["front"]["shifted_mean_abs"])
         cross.append(c)
     # the baseline build against ours, same dx and thread count
-    ours = {(r["dx"], r["threads"]): r for r in ok if r["code"] == "ours"}
+    ours = {(r["dx"], r["threads"], r.get("cfl")): r for r in ok if r["code"] == "ours"}
     baseline = []
     for r in ok:
-        o = ours.get((r["dx"], r["threads"])) if r["code"] == "baseline" else None
+        o = ours.get((r["dx"], r["threads"], r.get("cfl"))) if r["code"] == "baseline" else None
         if o is None:
             continue
         baseline.append({
@@ -541,6 +549,12 @@ def main(argv=None) -> int:
     p.add_argument("--skip-ours", action="store_true")
     p.add_argument("--ours-threads", type=int, nargs="+", default=[2, 1],
                    help="OMP_NUM_THREADS values for our driver (default 2 1)")
+    p.add_argument("--ours-cfl", type=float, nargs="+", default=None, metavar="CFL",
+                   help="run our driver at each of these numerics.cfl values (one group "
+                        "each; default: the scene's, 0.6). LIGGGHTS runs at dt = 0.15 h/c0, "
+                        "stable at 0.175, blowing up at 0.2; ours (c0 62.64 m/s, body-force "
+                        "limit off) is stable at 1.0 and blows up at 1.1, so 0.8 keeps at "
+                        "least LIGGGHTS' margin (docs/validation.md, Speed)")
     p.add_argument("--ours-set", action="append", default=[], metavar="KEY=VALUE",
                    help="extra --set for our driver (repeatable)")
     p.add_argument("--exe", type=Path, default=EXE)
@@ -579,10 +593,11 @@ def main(argv=None) -> int:
             runs.append(run_liggghts(dx, args.t_end, out, args, extra_vars))
         if not args.skip_ours:
             for th in args.ours_threads:
-                runs.append(run_ours(dx, args.t_end, th, out, args))
-                if args.baseline_exe:
-                    runs.append(run_ours(dx, args.t_end, th, out, args,
-                                         exe=args.baseline_exe, code="baseline"))
+                for cfl in args.ours_cfl or [None]:
+                    runs.append(run_ours(dx, args.t_end, th, out, args, cfl=cfl))
+                    if args.baseline_exe:
+                        runs.append(run_ours(dx, args.t_end, th, out, args,
+                                             exe=args.baseline_exe, code="baseline", cfl=cfl))
     total = time.perf_counter() - t_start
 
     res = analyse(runs, args.t_end)
@@ -605,7 +620,8 @@ def main(argv=None) -> int:
         "liggghts_template": str(LIGGGHTS_TEMPLATE.relative_to(REPO)),
         "liggghts_vars": extra_vars, "liggghts_mpi_ranks": args.liggghts_np,
         "ours_exe": str(args.exe), "scene": str(args.scene), "ours_set": args.ours_set,
-        "ours_threads": args.ours_threads, "resolutions": res_sorted,
+        "ours_threads": args.ours_threads, "ours_cfl": args.ours_cfl,
+        "resolutions": res_sorted,
         "t_end": args.t_end, "target_error": TARGET, "reference": "martin_moyce",
         "T_max": T_MAX, "total_benchmark_wall_s": total,
         "chart": str(chart) if have_chart else None,
