@@ -29,6 +29,8 @@ load average before each run and warns when something else was running.
     .venv/bin/python benchmarks/dambreak_speed.py --reuse             # re-analyse only
     .venv/bin/python benchmarks/dambreak_speed.py --baseline-exe OLD/bin/sph-ale  # before/after
     .venv/bin/python benchmarks/dambreak_speed.py --ours-cfl 0.6 0.8  # equal margins
+    .venv/bin/python benchmarks/dambreak_speed.py --ours-threads 2 --ours-cfl 0.6 0.8 \
+        1.05,numerics.wall_damping_limit=1   # and with the walls' damping capped
 """
 from __future__ import annotations
 
@@ -250,13 +252,32 @@ def run_liggghts(dx: float, t_end: float, out: Path, args, extra_vars: dict) -> 
 
 
 # ----------------------------------------------------------------------------- ours run
+def parse_variant(text: str) -> tuple[float, list[str]]:
+    """--ours-cfl entry "CFL" or "CFL,KEY=VALUE,...": the cfl and extra --set words."""
+    head, *sets = text.split(",")
+    try:
+        cfl = float(head)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--ours-cfl: {head!r} is not a number") from None
+    if not cfl > 0:
+        raise argparse.ArgumentTypeError(f"--ours-cfl: cfl must be positive, got {head}")
+    for kv in sets:
+        if "=" not in kv:
+            raise argparse.ArgumentTypeError(f"--ours-cfl: {kv!r} is not KEY=VALUE")
+    return cfl, sets
+
+
 def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
-             exe: Path | None = None, code: str = "ours", cfl: float | None = None) -> dict:
+             exe: Path | None = None, code: str = "ours", cfl: float | None = None,
+             extra: list[str] | None = None) -> dict:
     """Our driver at one dx and thread count; exe/code "baseline" run another build of
     sph-ale (--baseline-exe) on the same settings, for before/after comparisons; cfl set
-    numerics.cfl (None: the scene's, i.e. the default 0.6)."""
+    numerics.cfl (None: the scene's, i.e. the default 0.6), extra more --set words of
+    this variant."""
     exe = Path(exe or args.exe)
+    extra = list(extra or [])
     tag = "" if cfl is None else f"_cfl{cfl:g}"
+    tag += "".join("_" + kv.split("=")[0].split(".")[-1] + kv.split("=", 1)[1] for kv in extra)
     d = out / f"{code}_t{threads}{tag}_dx{fmt_dx(dx)}"
     # the same sound speed in both codes (the LIGGGHTS input's c0), so the comparison is
     # of methods, not of weak-compressibility settings; --ours-set can override it
@@ -264,6 +285,7 @@ def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
             f"output.interval={args.interval:g}", "output.vtk=false", *args.ours_set]
     if cfl is not None:
         sets.append(f"numerics.cfl={cfl:g}")
+    sets += extra
     cmd = [str(exe), "run", str(args.scene), "--out", str(d)]
     for s in sets:
         cmd += ["--set", s]
@@ -272,7 +294,9 @@ def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
     label = f"{name} {threads} thread" + ("s" if threads > 1 else "")
     if cfl is not None:
         label += f" cfl {cfl:g}"
-    rec = {"code": code, "label": label, "cfl": cfl,
+    for kv in extra:
+        label += " " + kv.split(".")[-1]
+    rec = {"code": code, "label": label, "cfl": cfl, "variant_sets": extra,
            "dx": dx, "threads": threads, "mpi_ranks": 1, "dir": str(d),
            "command": f"OMP_NUM_THREADS={threads} " + " ".join(cmd)}
     summ = d / "summary.json"
@@ -357,10 +381,12 @@ def analyse(runs: list[dict], t_end: float) -> dict:
                                        / l["front"]["shifted_mean_abs"])
         cross.append(c)
     # the baseline build against ours, same dx and thread count
-    ours = {(r["dx"], r["threads"], r.get("cfl")): r for r in ok if r["code"] == "ours"}
+    ours = {(r["dx"], r["threads"], r.get("cfl"), tuple(r.get("variant_sets", []))): r
+            for r in ok if r["code"] == "ours"}
     baseline = []
     for r in ok:
-        o = ours.get((r["dx"], r["threads"], r.get("cfl"))) if r["code"] == "baseline" else None
+        key = (r["dx"], r["threads"], r.get("cfl"), tuple(r.get("variant_sets", [])))
+        o = ours.get(key) if r["code"] == "baseline" else None
         if o is None:
             continue
         baseline.append({
@@ -549,9 +575,12 @@ def main(argv=None) -> int:
     p.add_argument("--skip-ours", action="store_true")
     p.add_argument("--ours-threads", type=int, nargs="+", default=[2, 1],
                    help="OMP_NUM_THREADS values for our driver (default 2 1)")
-    p.add_argument("--ours-cfl", type=float, nargs="+", default=None, metavar="CFL",
-                   help="run our driver at each of these numerics.cfl values (one group "
-                        "each; default: the scene's, 0.6). LIGGGHTS runs at dt = 0.15 h/c0, "
+    p.add_argument("--ours-cfl", type=parse_variant, nargs="+", default=None,
+                   metavar="CFL[,KEY=VALUE...]",
+                   help="run our driver at each of these numerics.cfl values, each with "
+                        "its own extra --set words after commas, e.g. "
+                        "1.05,numerics.wall_damping_limit=1 (one group each; default: the "
+                        "scene's cfl, 0.6). LIGGGHTS runs at dt = 0.15 h/c0, "
                         "stable at 0.175, blowing up at 0.2; ours (c0 62.64 m/s, body-force "
                         "limit off) is stable at 1.0 and blows up at 1.1, so 0.8 keeps at "
                         "least LIGGGHTS' margin (docs/validation.md, Speed)")
@@ -593,11 +622,12 @@ def main(argv=None) -> int:
             runs.append(run_liggghts(dx, args.t_end, out, args, extra_vars))
         if not args.skip_ours:
             for th in args.ours_threads:
-                for cfl in args.ours_cfl or [None]:
-                    runs.append(run_ours(dx, args.t_end, th, out, args, cfl=cfl))
+                for cfl, extra in args.ours_cfl or [(None, [])]:
+                    runs.append(run_ours(dx, args.t_end, th, out, args, cfl=cfl, extra=extra))
                     if args.baseline_exe:
                         runs.append(run_ours(dx, args.t_end, th, out, args,
-                                             exe=args.baseline_exe, code="baseline", cfl=cfl))
+                                             exe=args.baseline_exe, code="baseline", cfl=cfl,
+                                             extra=extra))
     total = time.perf_counter() - t_start
 
     res = analyse(runs, args.t_end)
@@ -620,7 +650,8 @@ def main(argv=None) -> int:
         "liggghts_template": str(LIGGGHTS_TEMPLATE.relative_to(REPO)),
         "liggghts_vars": extra_vars, "liggghts_mpi_ranks": args.liggghts_np,
         "ours_exe": str(args.exe), "scene": str(args.scene), "ours_set": args.ours_set,
-        "ours_threads": args.ours_threads, "ours_cfl": args.ours_cfl,
+        "ours_threads": args.ours_threads,
+        "ours_cfl": [[c, e] for c, e in args.ours_cfl] if args.ours_cfl else None,
         "resolutions": res_sorted,
         "t_end": args.t_end, "target_error": TARGET, "reference": "martin_moyce",
         "T_max": T_MAX, "total_benchmark_wall_s": total,

@@ -128,6 +128,12 @@ const std::vector<KeySpec>& keys() {
        .description = "body-force limit dt <= force_cfl sqrt(h / |a|)", .min = 0.0,
        .min_exclusive = true,
        .set = [](Target& t, const Value& v) { t.cfg.force_cfl = v.number; }},
+      {.path = "numerics.wall_damping_limit", .type = T::Number, .default_text = "0",
+       .description = "cap C on lambda dt of the walls' acoustic term rho c (u_w - u).n "
+                      "(lambda = 2 c sum_b s_b W_b |T^-1|): scaled by min(1, C / (lambda cfl h / c0)); "
+                      "0 = off; 1 raises the stable cfl from 1.0 to 1.3 (dam break)",
+       .min = 0.0,
+       .set = [](Target& t, const Value& v) { t.cfg.wall_damping_limit = v.number; }},
       {.path = "numerics.order", .type = T::Integer, .default_text = "2",
        .description = "spatial order: 1 = first order, 2 = MUSCL reconstruction", .min = 1,
        .max = 2,

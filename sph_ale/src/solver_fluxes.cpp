@@ -91,6 +91,35 @@ PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
   return PrimitiveState{P.rho[i] + dp / (P.c[i] * P.c[i]), P.p[i] + dp, P.c[i], P.u[i] + du};
 }
 
+// The walls' acoustic relaxation and the step (numerics.wall_damping_limit = C).
+// The impulsive part of the partial-Riemann wall pressure, rho_i c_i (u_w - u_i).n_b,
+// drives particle i's normal velocity towards the wall's at the rate
+//   lambda_i = 2 c_i Sigma_i |T_i^-1|,  Sigma_i = sum_b s_b W~_ib
+// (the consistency factors included in W~, T_i^-1 the wall renormalisation, its 2-norm
+// bounded by sqrt(|T^-1|_1 |T^-1|_inf)). Explicit SSP-RK3 damps such a relaxation only for
+// lambda dt <= 2.51 (its stability interval on the negative real axis). On the dam break's
+// first rows lambda_i h / c0 is 1.9 without T^-1 and 3.3 with it, up to 4.7 in a corner:
+// lambda dt passes 2.51 from cfl ~0.75 on, and these particles, not the bulk, limit the
+// scheme (c0 62.64 m/s: blow-up at cfl 1.1, 1-4 dx above the bed; at cfl 1.2 with the
+// body-force limit on, accelerations of 1.1-1.5e4 m/s^2 at particles 0.2-0.55 dx above the
+// bed, their pressure swinging from -1.8 to +37 kPa, set dt). With C > 0 the impulsive part
+// is scaled by phi_i = min(1, C / (lambda_i dt_max)), dt_max = cfl h / c0 the largest
+// acoustic step, so the relaxation stays within what the step resolves; the pressure part
+// p_L is untouched. Measured (docs/validation.md, Speed): with C = 1 the dam break's first
+// blow-up moves from cfl 1.1 to 1.4 (dx 0.02 m; 1.5 at dx 0.04 m, then in the bulk) with
+// the same fronts. Off by default: the body and impact cases were validated without it.
+double Solver::wall_damping_factor(std::size_t i) const {
+  const double C = config_.wall_damping_limit;
+  if (!(C > 0.0) || wall_start_[i + 1] == wall_start_[i]) return 1.0;
+  double sigma = 0.0;
+  for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) sigma += elements_.area[wall_b_[k]] * wall_w_[k];
+  const Mat3& T = wall_renorm_[i];
+  const double norm1 = T.cwiseAbs().colwise().sum().maxCoeff();
+  const double norm_inf = T.cwiseAbs().rowwise().sum().maxCoeff();
+  const double lambda_dt = 2.0 * particles_.c[i] * sigma * std::sqrt(norm1 * norm_inf) * config_.cfl * kernel_.h() / eos_.c0;
+  return lambda_dt > C ? C / lambda_dt : 1.0;
+}
+
 // Pair fluxes, once per unordered pair (i < j, left state i, axis e_ij from i to j). The
 // stored value F_k = 2 w_i w_j |W'| (mass flux, momentum flux) leaves i and enters j, so
 // mass and momentum are conserved exactly whatever the summation order.
@@ -197,6 +226,7 @@ void Solver::compute_fluxes() {
     }
     // boundary surface elements: partial Riemann problems
     Vec3 dmom_wall = Vec3::Zero();
+    const double phi = wall_damping_factor(i);
     for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
       const std::size_t bidx = wall_b_[k];
       const double W = wall_w_[k];
@@ -205,8 +235,9 @@ void Solver::compute_fluxes() {
       // an outflow imposes a pressure and moves with the fluid's normal velocity there (no
       // mass through it); walls and inflows impose their normal velocity
       const bool outflow = E.kind[bidx] == ElementKind::Outflow;
-      const StarState st = outflow ? solve_pressure_riemann(L, nb, E.imposed_pressure[bidx])
-                                   : solve_wall_riemann(L, nb, E.u[bidx], eos_);
+      StarState st = outflow ? solve_pressure_riemann(L, nb, E.imposed_pressure[bidx])
+                             : solve_wall_riemann(L, nb, E.u[bidx], eos_);
+      if (!outflow && phi < 1.0) st.p = L.p + phi * (st.p - L.p);
       // a wall pushes but does not pull: below wall_min_pressure the fluid separates
       const double pstar = outflow ? st.p : std::max(st.p, pmin);
       wall_pstar_[k] = pstar;

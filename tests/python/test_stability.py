@@ -46,3 +46,20 @@ def test_body_force_limit_stabilises_a_large_cfl(run_scene, repo_root, tmp_path)
     _, s = run_scene(repo_root / DAM, tmp_path, sets=BASE + ["numerics.cfl=3.0"])
     assert s["status"] == "completed"
     assert s["dt_min_s"] < 0.5 * 3.0 * 0.06 / s["c0"]
+
+
+def test_wall_damping_limit_lifts_the_cfl_limit(run_scene, repo_root, tmp_path):
+    """numerics.wall_damping_limit = 1 caps lambda dt of the walls' acoustic relaxation
+    (solver_fluxes.cpp, wall_damping_factor): the first rows beside the walls, which blow up
+    first without it, stay stable at cfl 1.2, and the front keeps its place (measured at
+    dx 0.04 m, c0 88.6 m/s, 0.3 s: without the key blow-up at step 119; with it the front
+    within 1 mm of the cfl 0.6 run)."""
+    sets = BASE + NO_FORCE_LIMIT + ["output.interval=0.3"]
+    proc, s = run_scene(repo_root / DAM, tmp_path / "off", sets=sets + ["numerics.cfl=1.2"], check=False)
+    assert proc.returncode == 3 and s["status"] == "blow_up"
+    _, on = run_scene(repo_root / DAM, tmp_path / "on",
+                      sets=sets + ["numerics.cfl=1.2", "numerics.wall_damping_limit=1"])
+    _, ref = run_scene(repo_root / DAM, tmp_path / "ref", sets=sets)
+    assert on["status"] == "completed"
+    assert on["steps"] < 0.6 * ref["steps"]
+    assert abs(on["metrics"]["front_x_m"] - ref["metrics"]["front_x_m"]) < 0.002

@@ -116,6 +116,11 @@ struct SimConfig {
   // fluid below this (gauge) pressure. Off by default: a floor at 0 Pa changed the wedge
   // force by 2 % only and made the dam break at cfl = 3 blow up (tests/python/test_stability.py).
   double wall_min_pressure = -1e30;  // Pa
+  // Cap C on lambda_i dt of the wall's acoustic relaxation (solver_fluxes.cpp,
+  // wall_damping_factor): the impulsive part rho c (u_w - u).n of the partial-Riemann wall
+  // pressure is scaled by min(1, C / (lambda_i cfl h / c0)). 0 = off (the default); 1 lifts
+  // the dam break's stable cfl from 1.0 to 1.3 (docs/validation.md, Speed).
+  double wall_damping_limit = 0.0;
   double max_dt = 0.0;      // s, upper bound of the step; 0 = none (needed without fluid)
   int threads = 0;          // OpenMP threads, 0 = default
 
