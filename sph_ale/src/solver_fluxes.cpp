@@ -237,7 +237,7 @@ void Solver::compute_fluxes() {
       const bool outflow = E.kind[bidx] == ElementKind::Outflow;
       StarState st = outflow ? solve_pressure_riemann(L, nb, E.imposed_pressure[bidx])
                              : solve_wall_riemann(L, nb, E.u[bidx], eos_);
-      if (!outflow && phi < 1.0) st.p = L.p + phi * (st.p - L.p);
+      if (!outflow && phi < 1.0) st.p = L.p + phi * (st.p - L.p);  // (st.rho is not used below)
       // a wall pushes but does not pull: below wall_min_pressure the fluid separates
       const double pstar = outflow ? st.p : std::max(st.p, pmin);
       wall_pstar_[k] = pstar;

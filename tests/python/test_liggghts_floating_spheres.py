@@ -17,7 +17,7 @@ below the free surface, measured far from the sphere, displaces the sphere's mas
 sinking one rests on the mesh bottom with the contact force (rho_s - rho_w) g V within
 2 %. At d = 4 dx both are missed (strict xfails below, with the measured numbers): the
 fluid keeps a gap from moving bodies (docs/bodies.md; the scene's wall gap closure narrows
-it: drafts -13.0 / -15.1 % at 4 dx (2026-12-18; -8.8 / -6.3 % before the dry body elements), -21 / -13 %
+it: drafts -10.0 / -15.1 % at 4 dx (2026-12-18, seventh session; -13.0 / -15.1 % earlier that day, -8.8 / -6.3 % before the dry body elements), -21 / -13 %
 before the mirror images at the tank's edges, -35 / -23 % without the closure; -8.4 / -1.7 % at 6 dx, not re-run), so the
 spheres float high, and no fluid stays under the resting sphere near its contact point: the film
 pressure (sph_ale/film_pressure.hpp) puts the pressure of the fluid around it there, which
@@ -140,8 +140,8 @@ def test_resting_sphere_force_balance(runs):
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "d = 4 dx: floats high, draft 0.087 m vs Archimedes 0.100 m (-13.0 % with the dry body "
-    "elements, measured 2026-12-18 before dry elements stopped seeding the wall clusters; -8.8 % "
+    "d = 4 dx: floats high, draft 0.090 m vs Archimedes 0.100 m (-10.0 %, measured 2026-12-18 in "
+    "the seventh session; -13.0 % before dry elements stopped seeding the wall clusters; -8.8 % "
     "before the dry body elements; -21 % before the mirror images at the tank's edges, -35 % "
     "without the wall gap closure; +3.0 % at d = 6 dx)"))
 def test_draft_500_within_2_percent(runs):

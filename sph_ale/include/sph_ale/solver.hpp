@@ -169,9 +169,10 @@ class Solver {
   void compute_element_loads();
   void rhs(double t, int stage, BoundaryMotion* motion);
   PrimitiveState wall_side_state(std::size_t i, const Vec3& at) const;
+  // factor on the impulsive part of particle i's wall pressures (numerics.wall_damping_limit)
+  double wall_damping_factor(std::size_t i) const;  // solver_fluxes.cpp
   // a pressure increment dp from particle i along its MUSCL gradient, bounded by the spread
   // of its neighbours' pressures (no new extrema beyond the stencil's)
-  double wall_damping_factor(std::size_t i) const;  // solver_fluxes.cpp
   double bounded_pressure_increment(std::size_t i, double dp) const {
     return std::abs(dp) > p_spread_[i] ? std::copysign(p_spread_[i], dp) : dp;
   }
