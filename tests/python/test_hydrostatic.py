@@ -124,3 +124,24 @@ def test_free_surface_images_off_leaves_the_3d_contact_lines_creeping(run_scene,
     _, summary = _run(run_scene, repo_root, tmp_path, "examples/hydrostatic_3d/hydrostatic.toml", 2.0,
                       extra=("numerics.free_surface_images=false",))
     assert summary["metrics"]["max_speed_m_s"] > 1e-3 * math.sqrt(G * 0.5)
+
+
+def test_hydrostatic_2d_at_cfl_1_05_rests_with_the_wall_damping_limit(run_scene, repo_root, tmp_path):
+    """numerics.wall_damping_limit = 1 (solver_fluxes.cpp, wall_damping_factor) at cfl 1.05,
+    3/4 of the dam break's limit with it: the tank at rest keeps its loads and stays at rest in
+    0.57 of the steps of cfl 0.6; without the key the same step is unstable beside the walls.
+    Measured (dx 0.05 m, 5 s): with the key bottom force +0.14 %, centre pressure +0.24 %,
+    kinetic energy 5.4e-4 J (4.5e-4 J at cfl 0.6), speed 3.12e-3 m/s, no wall reflections;
+    without it 0.34 J, 0.20 m/s, 1283 reflections."""
+    fast = ["numerics.cfl=1.05"]
+    _, on = _run(run_scene, repo_root, tmp_path / "on", "examples/hydrostatic_2d/hydrostatic.toml", 5.0,
+                 extra=fast + ["numerics.wall_damping_limit=1"])
+    _, off = _run(run_scene, repo_root, tmp_path / "off", "examples/hydrostatic_2d/hydrostatic.toml", 5.0,
+                  check=False, extra=fast)
+    m = on["metrics"]
+    mass = float(np.asarray(read_fluid_csv(tmp_path / "on")["mass"])[-1])
+    assert m["walls"]["bottom"]["force_N"][1] == pytest.approx(-mass * G, rel=0.01)
+    assert m["probes"]["bottom_centre"]["pressure_final_Pa"] == pytest.approx(RHO0 * G * 1.0, rel=0.01)
+    assert m["wall_penetrations"] == 0
+    assert m["kinetic_energy_J"] < 1e-3
+    assert off["metrics"]["kinetic_energy_J"] > 100 * m["kinetic_energy_J"]
