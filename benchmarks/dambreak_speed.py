@@ -267,6 +267,12 @@ def parse_variant(text: str) -> tuple[float, list[str]]:
     return cfl, sets
 
 
+def short_set(kv: str) -> str:
+    """numerics.wall_damping_limit=0.5 -> wall_damping_limit=0.5 (labels, folder names)."""
+    key, _, value = kv.partition("=")
+    return key.rsplit(".", 1)[-1] + "=" + value
+
+
 def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
              exe: Path | None = None, code: str = "ours", cfl: float | None = None,
              extra: list[str] | None = None) -> dict:
@@ -277,7 +283,7 @@ def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
     exe = Path(exe or args.exe)
     extra = list(extra or [])
     tag = "" if cfl is None else f"_cfl{cfl:g}"
-    tag += "".join("_" + kv.split("=")[0].split(".")[-1] + kv.split("=", 1)[1] for kv in extra)
+    tag += "".join("_" + short_set(kv).replace("=", "") for kv in extra)
     d = out / f"{code}_t{threads}{tag}_dx{fmt_dx(dx)}"
     # the same sound speed in both codes (the LIGGGHTS input's c0), so the comparison is
     # of methods, not of weak-compressibility settings; --ours-set can override it
@@ -295,7 +301,7 @@ def run_ours(dx: float, t_end: float, threads: int, out: Path, args,
     if cfl is not None:
         label += f" cfl {cfl:g}"
     for kv in extra:
-        label += " " + kv.split(".")[-1]
+        label += " " + short_set(kv)
     rec = {"code": code, "label": label, "cfl": cfl, "variant_sets": extra,
            "dx": dx, "threads": threads, "mpi_ranks": 1, "dir": str(d),
            "command": f"OMP_NUM_THREADS={threads} " + " ".join(cmd)}

@@ -91,6 +91,13 @@ PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
   return PrimitiveState{P.rho[i] + dp / (P.c[i] * P.c[i]), P.p[i] + dp, P.c[i], P.u[i] + du};
 }
 
+// Sigma_i = sum_b s_b W~_ib over particle i's elements (consistency factors included).
+double Solver::wall_weight_sum(std::size_t i) const {
+  double sum = 0.0;
+  for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) sum += elements_.area[wall_b_[k]] * wall_w_[k];
+  return sum;
+}
+
 // The walls' acoustic relaxation and the step (numerics.wall_damping_limit = C).
 // The impulsive part of the partial-Riemann wall pressure, rho_i c_i (u_w - u_i).n_b,
 // drives particle i's normal velocity towards the wall's at the rate
@@ -111,8 +118,7 @@ PrimitiveState Solver::wall_side_state(std::size_t i, const Vec3& at) const {
 double Solver::wall_damping_factor(std::size_t i) const {
   const double C = config_.wall_damping_limit;
   if (!(C > 0.0) || wall_start_[i + 1] == wall_start_[i]) return 1.0;
-  double sigma = 0.0;
-  for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) sigma += elements_.area[wall_b_[k]] * wall_w_[k];
+  const double sigma = wall_weight_sum(i);
   const Mat3& T = wall_renorm_[i];
   const double norm1 = T.cwiseAbs().colwise().sum().maxCoeff();
   const double norm_inf = T.cwiseAbs().rowwise().sum().maxCoeff();
@@ -288,8 +294,7 @@ void Solver::compute_element_loads() {
     for (std::size_t i = 0; i < owned(); ++i) {
       const Vec3& f = wall_image_normal_force_[i];
       if (f.squaredNorm() == 0.0) continue;
-      double sum = 0.0;
-      for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) sum += E.area[wall_b_[k]] * wall_w_[k];
+      const double sum = wall_weight_sum(i);
       for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1]; ++k) {
         const std::size_t b = wall_b_[k];
         image_pressure_[b] += wall_w_[k] / sum * f.dot(E.n[b]);

@@ -102,7 +102,9 @@ void Solver::compute_wall_factors() {
       }
       return best;
     };
-    // first pass: cluster ids are recomputed identically in the second pass
+    // first pass: an element joins the nearest axis seeded so far; the second pass (the
+    // factors, below) takes the nearest of all axes, which differs where a later seed is
+    // nearer
     Vec3 centre[kMaxClusters];
     for (Vec3& x : centre) x.setZero();
     double weight[kMaxClusters] = {};

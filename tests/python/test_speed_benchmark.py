@@ -9,6 +9,8 @@ import json
 import subprocess
 import sys
 
+import numpy as np
+
 
 def test_benchmark_runs_one_group_per_cfl(repo_root, sph_ale_exe, tmp_path):
     out = tmp_path / "bench"
@@ -31,7 +33,6 @@ def test_benchmark_runs_one_group_per_cfl(repo_root, sph_ale_exe, tmp_path):
         ratio = fast["steps"] / slow["steps"]
         assert abs(ratio - 0.6 / 0.8) < 0.075, (dx, slow["steps"], fast["steps"])
     fronts = {(f["label"], f["dx"]): f for f in data["fronts"]}
-    import numpy as np
     a = fronts[("sph-ale 1 thread cfl 0.6", 0.08)]
     b = fronts[(fast_label, 0.08)]
     xb = np.interp(a["t"], b["t"], b["front_x"])

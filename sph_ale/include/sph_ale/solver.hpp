@@ -169,8 +169,10 @@ class Solver {
   void compute_element_loads();
   void rhs(double t, int stage, BoundaryMotion* motion);
   PrimitiveState wall_side_state(std::size_t i, const Vec3& at) const;
-  // factor on the impulsive part of particle i's wall pressures (numerics.wall_damping_limit)
-  double wall_damping_factor(std::size_t i) const;  // solver_fluxes.cpp
+  // sum_b s_b W~_ib over particle i's wall elements, and the factor on the impulsive part
+  // of its wall pressures (numerics.wall_damping_limit); solver_fluxes.cpp
+  double wall_weight_sum(std::size_t i) const;
+  double wall_damping_factor(std::size_t i) const;
   // a pressure increment dp from particle i along its MUSCL gradient, bounded by the spread
   // of its neighbours' pressures (no new extrema beyond the stencil's)
   double bounded_pressure_increment(std::size_t i, double dp) const {
