@@ -26,6 +26,8 @@ void CellGrid::configure(int dimension, const Vec3& lo, const Vec3& hi, double c
   const std::size_t ncell = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
   if (ncell > 200'000'000) throw std::invalid_argument("CellGrid: too many cells");
   start_.assign(ncell + 1, 0);
+  near_cells_ = 1;
+  for (int d = 0; d < dimension; ++d) near_cells_ *= static_cast<std::size_t>(2 * reach + 1);
 }
 
 void CellGrid::build(const std::vector<Vec3>& points) {
@@ -40,7 +42,11 @@ void CellGrid::build(const std::vector<Vec3>& points) {
     cell_index_[i] = id;
     ++start_[id + 1];
   }
-  for (std::size_t k = 1; k < start_.size(); ++k) start_[k] += start_[k - 1];
+  max_per_cell_ = 0;
+  for (std::size_t k = 1; k < start_.size(); ++k) {
+    max_per_cell_ = std::max(max_per_cell_, start_[k]);
+    start_[k] += start_[k - 1];
+  }
   // stable counting sort: cursor_ holds the next free slot of each cell
   cursor_.assign(start_.begin(), start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) {

@@ -163,40 +163,45 @@ void Solver::build_neighbours() {
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
     NeighbourBuffer& buf = neighbour_buffers_[t];
     std::size_t np = 0, nw = 0;  // pairs and wall pairs listed so far in this block
-    for (std::size_t i = lo; i < hi; ++i) {
-      const Vec3 xi = P.x[i];
-      const std::size_t np0 = np, nw0 = nw;
-      buf.reserve(np + particle_grid_.count_near(xi), nw + element_grid_.count_near(xi));
-      particle_grid_.for_each_within(xi, s2, [&](std::size_t j, const Vec3& d, double r2) {
-        if (j == i) return;
-        const double r = std::sqrt(r2);
-        const double dw = -kernel_.derivative(r);
-        buf.j[np] = j;
-        buf.dw[np] = dw;
-        buf.grad[np] = (dw / r) * d;  // |W'| e_ij
-        ++np;
-      });
-      element_grid_.for_each_within(xi, s2, [&](std::size_t b, const Vec3&, double r2) {
-        buf.b[nw] = b;
-        buf.w[nw] = kernel_.value(std::sqrt(r2));
-        ++nw;
-      });
-      // The particle's elements in the canonical order (element index, or the order keys
-      // a caller set): the normal clusters of compute_wall_factors are seeded in this
-      // order, which must not depend on the cell the element lies in, nor on how the
-      // elements happen to be numbered on an MPI rank.
-      const std::vector<std::uint64_t>* keys = element_order_;
-      const auto before = [&](std::size_t ka, std::size_t kc) {
-        return keys ? (*keys)[buf.b[ka]] < (*keys)[buf.b[kc]] : buf.b[ka] < buf.b[kc];
-      };
-      for (std::size_t k = nw0 + 1; k < nw; ++k)  // insertion sort: a few elements
-        for (std::size_t m = k; m > nw0 && before(m, m - 1); --m) {
-          std::swap(buf.b[m], buf.b[m - 1]);
-          std::swap(buf.w[m], buf.w[m - 1]);
-        }
-      pair_start_[i + 1] = np - np0;  // counts; offsets after the barrier
-      wall_start_[i + 1] = nw - nw0;
-    }
+    const std::size_t most_pairs = particle_grid_.max_near(), most_walls = element_grid_.max_near();
+    const auto list_block = [&]<int Dim>() {
+      for (std::size_t i = lo; i < hi; ++i) {
+        const Vec3 xi = P.x[i];
+        const std::size_t np0 = np, nw0 = nw;
+        buf.reserve(np + most_pairs, nw + most_walls);
+        particle_grid_.for_each_within<Dim>(xi, s2, [&](std::size_t j, const Vec3& d, double r2) {
+          if (j == i) return;
+          const double r = std::sqrt(r2);
+          const double dw = -kernel_.derivative(r);
+          buf.j[np] = j;
+          buf.dw[np] = dw;
+          buf.grad[np] = (dw / r) * d;  // |W'| e_ij
+          ++np;
+        });
+        element_grid_.for_each_within<Dim>(xi, s2, [&](std::size_t b, const Vec3&, double r2) {
+          buf.b[nw] = b;
+          buf.w[nw] = kernel_.value(std::sqrt(r2));
+          ++nw;
+        });
+        // The particle's elements in the canonical order (element index, or the order keys
+        // a caller set): the normal clusters of compute_wall_factors are seeded in this
+        // order, which must not depend on the cell the element lies in, nor on how the
+        // elements happen to be numbered on an MPI rank.
+        const std::vector<std::uint64_t>* keys = element_order_;
+        const auto before = [&](std::size_t ka, std::size_t kc) {
+          return keys ? (*keys)[buf.b[ka]] < (*keys)[buf.b[kc]] : buf.b[ka] < buf.b[kc];
+        };
+        for (std::size_t k = nw0 + 1; k < nw; ++k)  // insertion sort: a few elements
+          for (std::size_t m = k; m > nw0 && before(m, m - 1); --m) {
+            std::swap(buf.b[m], buf.b[m - 1]);
+            std::swap(buf.w[m], buf.w[m - 1]);
+          }
+        pair_start_[i + 1] = np - np0;  // counts; offsets after the barrier
+        wall_start_[i + 1] = nw - nw0;
+      }
+    };
+    if (config_.dimension == 2) list_block.template operator()<2>();
+    else list_block.template operator()<3>();
 #pragma omp barrier
 #pragma omp single
     {

@@ -28,13 +28,17 @@ class CellGrid {
   // Calls f(index, d, r2) for every point within sqrt(radius2) of pos (d = point - pos,
   // r2 = |d|^2 < radius2), with radius2 <= (reach * cell_size)^2; reads the positions
   // from the grid's cell-sorted copy, so the scan over candidates is contiguous.
-  template <class F>
+  // Dim = 2 skips the z components (zero in 2D: the same d and r2 to the last bit); the
+  // solver's hot loop calls it with its dimension, other callers use the 3D form.
+  template <int Dim = 3, class F>
   void for_each_within(const Vec3& pos, double radius2, F&& f) const {
+    static_assert(Dim == 2 || Dim == 3);
     const double px = pos[0], py = pos[1], pz = pos[2];
     for_each_row_near(pos, [&](std::size_t begin, std::size_t end) {
       for (std::size_t k = begin; k < end; ++k) {
-        const double dx = sorted_x_[k][0] - px, dy = sorted_x_[k][1] - py, dz = sorted_x_[k][2] - pz;
-        const double r2 = dx * dx + dy * dy + dz * dz;
+        const double dx = sorted_x_[k][0] - px, dy = sorted_x_[k][1] - py;
+        const double dz = Dim == 3 ? sorted_x_[k][2] - pz : 0.0;
+        const double r2 = Dim == 3 ? dx * dx + dy * dy + dz * dz : dx * dx + dy * dy;
         if (r2 < radius2) f(sorted_[k], Vec3(dx, dy, dz), r2);
       }
     });
@@ -45,6 +49,10 @@ class CellGrid {
     for_each_row_near(pos, [&](std::size_t begin, std::size_t end) { count += end - begin; });
     return count;
   }
+
+  // An upper bound of count_near over all positions, from the fullest cell of the last
+  // build: (2 reach + 1)^d cells of at most that many points (O(1), no scan of the rows).
+  std::size_t max_near() const { return near_cells_ * max_per_cell_; }
 
   double cell_size() const { return cell_size_; }
   // The point at position slot of the cell-sorted order. for_each_near visits points in
@@ -88,6 +96,8 @@ class CellGrid {
   Vec3 lo_ = Vec3::Zero();
   double cell_size_ = 1.0, inv_cell_ = 1.0;
   std::array<int, 3> dims_{1, 1, 1};
+  std::size_t near_cells_ = 1;    // (2 reach + 1)^d
+  std::size_t max_per_cell_ = 0;  // points in the fullest cell of the last build
   std::vector<std::size_t> start_;   // size ncells + 1
   std::vector<std::size_t> sorted_;  // point indices sorted by cell
   std::vector<Vec3> sorted_x_;       // their positions, in the same order
