@@ -14,7 +14,8 @@ ctest_rc=0
 ctest --test-dir build --output-on-failure --no-tests=error -j"$JOBS" || ctest_rc=$?
 
 pytest_rc=0
-.venv/bin/python -m pytest tests/python -q || pytest_rc=$?
+# --durations: every run lists its slowest tests, to keep the suite within its budget
+.venv/bin/python -m pytest tests/python -q --durations=15 || pytest_rc=$?
 
 status=0
 if [ "$ctest_rc" -ne 0 ]; then
