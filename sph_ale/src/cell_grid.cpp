@@ -35,6 +35,7 @@ void CellGrid::build(const std::vector<Vec3>& points) {
   cell_index_.resize(n);
   sorted_.resize(n);
   sorted_x_.resize(n);
+  slot_of_.resize(n);
   std::fill(start_.begin(), start_.end(), 0);
   for (std::size_t i = 0; i < n; ++i) {
     const auto c = cell_of(points[i]);
@@ -52,6 +53,7 @@ void CellGrid::build(const std::vector<Vec3>& points) {
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t slot = cursor_[cell_index_[i]]++;
     sorted_[slot] = i;
+    slot_of_[i] = slot;
     sorted_x_[slot] = points[i];
   }
 }

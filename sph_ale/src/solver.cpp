@@ -239,20 +239,38 @@ void Solver::build_neighbours() {
   // particles are symmetric, so visiting the particles in slot order and appending each
   // to its neighbours' lists reproduces those lists entry by entry (halo entries aside):
   // a counter per list gives the position (a CSR transpose, O(pairs), no search).
-  reverse_cursor_.assign(pair_start_.begin(), pair_start_.end() - 1);
+  // Threaded over blocks of slots: the entries that block t appends to list j are the
+  // contiguous run of j's entries with slots in the block, so each thread starts its own
+  // counters at the first entry of j with a slot at or above its block's first slot (a
+  // binary search per list); the result is the same for any thread count.
   const std::size_t total = P.size();
-  for (std::size_t s = 0; s < total; ++s) {
-    const std::size_t i = particle_grid_.sorted(s);
-    if (i >= n) continue;  // halo particles have no lists
-    for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
-      const std::size_t j = pair_j_[k];
-      if (j >= n) continue;
-      // j's list also holds halo particles, which have no list of their own: step over
-      // those that come before i (sorted lists: they are the ones at the cursor)
-      std::size_t& m = reverse_cursor_[j];
-      while (pair_j_[m] >= n) ++m;
-      pair_reverse_[k] = m++;
-      assert(pair_j_[pair_reverse_[k]] == i);
+  if (reverse_cursor_.size() < static_cast<std::size_t>(threads) * n) reverse_cursor_.resize(static_cast<std::size_t>(threads) * n);
+#pragma omp parallel num_threads(threads) if (parallel_)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+    const std::size_t s_lo = total * t / nt, s_hi = total * (t + 1) / nt;
+    std::size_t* cursor = reverse_cursor_.data() + static_cast<std::size_t>(t) * n;
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto first = pair_j_.begin() + pair_start_[j], last = pair_j_.begin() + pair_start_[j + 1];
+      cursor[j] = s_lo == 0 ? pair_start_[j]
+                            : pair_start_[j] + static_cast<std::size_t>(std::partition_point(first, last, [&](std::size_t q) {
+                                return particle_grid_.slot_of(q) < s_lo;
+                              }) - first);
+    }
+    for (std::size_t s = s_lo; s < s_hi; ++s) {
+      const std::size_t i = particle_grid_.sorted(s);
+      if (i >= n) continue;  // halo particles have no lists
+      for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1]; ++k) {
+        const std::size_t j = pair_j_[k];
+        if (j >= n) continue;
+        // j's list also holds halo particles, which have no list of their own: step over
+        // those that come before i (sorted lists: they are the ones at the cursor)
+        std::size_t& m = cursor[j];
+        while (pair_j_[m] >= n) ++m;
+        pair_reverse_[k] = m++;
+        assert(pair_j_[pair_reverse_[k]] == i);
+      }
     }
   }
   compute_element_contact();

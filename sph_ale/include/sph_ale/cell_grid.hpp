@@ -59,6 +59,8 @@ class CellGrid {
   // increasing slot order (rows of cells in increasing cell id), so a list filled by it is
   // sorted by slot.
   std::size_t sorted(std::size_t slot) const { return sorted_[slot]; }
+  // The slot of point index (the inverse of sorted).
+  std::size_t slot_of(std::size_t index) const { return slot_of_[index]; }
 
  private:
   // Calls row(begin, end) for each row of cells around pos: the points sorted_[begin, end)
@@ -101,6 +103,7 @@ class CellGrid {
   std::vector<std::size_t> start_;   // size ncells + 1
   std::vector<std::size_t> sorted_;  // point indices sorted by cell
   std::vector<Vec3> sorted_x_;       // their positions, in the same order
+  std::vector<std::size_t> slot_of_; // slot of each point (inverse of sorted_)
   std::vector<int> cell_index_;      // cell of each point
   std::vector<std::size_t> cursor_;  // counting-sort cursors (capacity reused)
 };
