@@ -26,8 +26,6 @@ void CellGrid::configure(int dimension, const Vec3& lo, const Vec3& hi, double c
   const std::size_t ncell = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
   if (ncell > 200'000'000) throw std::invalid_argument("CellGrid: too many cells");
   start_.assign(ncell + 1, 0);
-  near_cells_ = 1;
-  for (int d = 0; d < dimension; ++d) near_cells_ *= static_cast<std::size_t>(2 * reach + 1);
 }
 
 void CellGrid::build(const std::vector<Vec3>& points) {

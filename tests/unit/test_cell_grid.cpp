@@ -1,8 +1,8 @@
 // Cell-linked list (cell_grid.hpp): for_each_within finds exactly the points a brute-force
 // search finds, in 2D and 3D, with support-sized cells (reach 1) and half-support cells
 // (reach 2, the solver's particle grid), including points outside the configured box
-// (clamped into the boundary cells); count_near bounds the candidates and max_near bounds
-// count_near everywhere (the solver sizes its list buffers with it).
+// (clamped into the boundary cells); max_near bounds the candidates everywhere (the solver
+// sizes its list buffers with it); the 2D form gives the same points, d and r2.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -34,6 +34,10 @@ void check_against_brute_force(int dim, int reach) {
       EXPECT_NEAR((d - (pts[j] - pts[i])).norm(), 0.0, 1e-15);
       EXPECT_NEAR(r2, d.squaredNorm(), 1e-15);
     });
+    for (std::size_t j = 0; j < pts.size(); ++j)
+      if ((pts[j] - pts[i]).squaredNorm() < r2max) expected.push_back(j);
+    std::sort(found.begin(), found.end());
+    EXPECT_EQ(found, expected) << "point " << i << " dim " << dim << " reach " << reach;
     if (dim == 2) {  // the 2D form finds the same points with the same d and r2, bit for bit
       std::vector<std::size_t> found2;
       grid.for_each_within<2>(pts[i], r2max, [&](std::size_t j, const Vec3& d, double r2) {
@@ -42,15 +46,8 @@ void check_against_brute_force(int dim, int reach) {
         EXPECT_EQ(r2, d.squaredNorm());
       });
       std::sort(found2.begin(), found2.end());
-      std::vector<std::size_t> sorted_found = found;
-      std::sort(sorted_found.begin(), sorted_found.end());
-      EXPECT_EQ(found2, sorted_found);
+      EXPECT_EQ(found2, found);
     }
-    for (std::size_t j = 0; j < pts.size(); ++j)
-      if ((pts[j] - pts[i]).squaredNorm() < r2max) expected.push_back(j);
-    std::sort(found.begin(), found.end());
-    EXPECT_EQ(found, expected) << "point " << i << " dim " << dim << " reach " << reach;
-    EXPECT_EQ(grid.count_near(pts[i]), visited);
     EXPECT_LE(visited, grid.max_near());
     EXPECT_GE(visited, found.size());
   }

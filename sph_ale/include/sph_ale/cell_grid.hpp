@@ -43,16 +43,14 @@ class CellGrid {
       }
     });
   }
-  // How many points for_each_near(pos, ...) visits (an upper bound for the neighbours).
-  std::size_t count_near(const Vec3& pos) const {
-    std::size_t count = 0;
-    for_each_row_near(pos, [&](std::size_t begin, std::size_t end) { count += end - begin; });
-    return count;
+  // An upper bound of the points for_each_near visits around any position, from the
+  // fullest cell of the last build: (2 reach + 1)^d cells of at most that many points (O(1),
+  // no scan of the rows; the solver sizes its list buffers with it).
+  std::size_t max_near() const {
+    std::size_t cells = 1;
+    for (int d = 0; d < dimension_; ++d) cells *= static_cast<std::size_t>(2 * reach_ + 1);
+    return cells * max_per_cell_;
   }
-
-  // An upper bound of count_near over all positions, from the fullest cell of the last
-  // build: (2 reach + 1)^d cells of at most that many points (O(1), no scan of the rows).
-  std::size_t max_near() const { return near_cells_ * max_per_cell_; }
 
   double cell_size() const { return cell_size_; }
   // The point at position slot of the cell-sorted order. for_each_near visits points in
@@ -98,7 +96,6 @@ class CellGrid {
   Vec3 lo_ = Vec3::Zero();
   double cell_size_ = 1.0, inv_cell_ = 1.0;
   std::array<int, 3> dims_{1, 1, 1};
-  std::size_t near_cells_ = 1;    // (2 reach + 1)^d
   std::size_t max_per_cell_ = 0;  // points in the fullest cell of the last build
   std::vector<std::size_t> start_;   // size ncells + 1
   std::vector<std::size_t> sorted_;  // point indices sorted by cell
