@@ -4,7 +4,8 @@
 usage: plot.py OUT_DIR [OUT_DIR ...]   (outputs of `sph-ale run examples/wedge_entry/wedge.toml`
                                         at one or more resolutions)
 Writes wedge.png into the first OUT_DIR and prints, per run, dx, the L2 errors of force
-and velocity (paper eq. 13), the peak force and its time, and the cost, as JSON lines.
+and velocity (paper eq. 13), the force's L2 error against Zhao's own 2-D computation, the
+peak force and its time, and the cost, as JSON lines.
 The force curve is smoothed over 0.5 ms (acoustic ringing of the weakly compressible
 fluid) before it is compared; the raw curve is drawn faintly.
 """
@@ -43,6 +44,8 @@ def main(dirs):
     tv, vv = wedge.zhao_velocity()
     tt = np.linspace(0, 0.0149, 50)
     af.plot(tf, ff, "ko", label="Zhao et al. (1997), measured (by eye, +-1250 N/m)")
+    tb, fb = wedge.zhao_bem_force()
+    af.plot(tb, fb, "s--", color="0.5", mfc="none", label="Zhao et al. (1997), their 2-D computation with separation")
     af.plot(tt, wedge.von_karman_force(tt), "k:", label="von Karman, constant V")
     af.plot(tt, wedge.wagner_force(tt), "k--", label="Wagner, constant V")
     av.plot(tv, vv, "ko", label="Zhao et al. (1997)")

@@ -20,6 +20,15 @@ def zhao_force():
     return np.asarray(r["t_s"], float), np.asarray(r["F_measured_per_m_N_per_m"], float)
 
 
+def zhao_bem_force():
+    """Zhao et al.'s own fully nonlinear 2-D computation with flow separation (the paper's
+    BEM curve, read by eye as the measurement), per metre: not an experiment, but the 2-D
+    flow our runs solve; the 3-D end effects of the 1 m rig keep the measured section force
+    below it (peak 5150 N against 6650 N on the 0.2 m section)."""
+    r = load_csv("wedge_zhao1997_force_byeye.csv")
+    return np.asarray(r["t_s"], float), np.asarray(r["F_nonlinear2D_section_N"], float) / 0.2
+
+
 def zhao_velocity():
     r = load_csv("wedge_zhao1997_velocity_byeye.csv")
     return np.asarray(r["t_s"], float), np.asarray(r["V_m_per_s"], float)
@@ -37,8 +46,10 @@ def wagner_force(t, V=V0, beta_deg=BETA_DEG, rho=RHO):
 
 def errors(t, force_per_m, velocity_down):
     """L2 errors (paper eq. 13) of the vertical force per metre and the downward velocity
-    against Zhao's points, and the peak force and its time."""
+    against Zhao's points, of the force against Zhao's 2-D computation, and the peak force
+    and its time."""
     tf, ff = zhao_force()
+    tb, fb = zhao_bem_force()
     tv, vv = zhao_velocity()
     t = np.asarray(t, float)
     f = np.asarray(force_per_m, float)
@@ -47,6 +58,7 @@ def errors(t, force_per_m, velocity_down):
     return {
         "L2_force": l2_error(t, f, tf, ff),
         "L2_velocity": l2_error(t, np.asarray(velocity_down, float), tv, vv),
+        "L2_force_2d_computation": l2_error(t, f, tb, fb),
         "peak_force_N_per_m": float(f[k]),
         "peak_time_s": float(t[k]),
         "reference_peak_force_N_per_m": float(ff.max()),

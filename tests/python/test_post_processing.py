@@ -9,7 +9,7 @@ import zlib
 import numpy as np
 import pytest
 
-from sph_post import dambreak, outputs, reference, runner
+from sph_post import dambreak, outputs, reference, runner, wedge
 
 REF_FILES = [
     "dambreak_koshizuka_oka1996.csv",
@@ -33,6 +33,16 @@ def test_reference_files_load(name, repo_root):
     assert len(lens) == 1 and lens.pop() > 0
     text = (repo_root / "data" / "reference" / name).read_text()
     assert text.startswith("#"), "provenance header kept"
+
+
+def test_wedge_references_are_the_measurement_and_the_2d_computation():
+    """Zhao's measured section force and their own 2-D computation, per metre (section
+    0.2 m): peaks 5150 N and 6650 N on the section (reference README)."""
+    tf, ff = wedge.zhao_force()
+    tb, fb = wedge.zhao_bem_force()
+    assert np.array_equal(tf, tb)
+    assert ff.max() == pytest.approx(5150 / 0.2) and fb.max() == pytest.approx(6650 / 0.2)
+    assert wedge.errors(tb, fb, np.full_like(tb, 6.15))["L2_force_2d_computation"] == 0.0
 
 
 def test_load_csv_types():
