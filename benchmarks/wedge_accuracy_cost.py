@@ -30,6 +30,19 @@ sys.path.insert(0, str(ROOT / "examples/wedge_entry"))
 from plot import analyse  # noqa: E402  (examples/wedge_entry/plot.py)
 
 
+def report(out_dir, included=False):
+    """Analyse one run, print its row and return it (marked when it was read, not run)."""
+    *_, r = analyse(out_dir)
+    if included:
+        r["included"] = True
+    print(f"order {r['order']}  dx {r['dx']:<7g} particles {r['particles']:>7}  steps {r['steps']:>5}  "
+          f"wall {r['wall_s']:8.1f} s  {r['particle_steps_per_s']:.3g} p-steps/s  "
+          f"L2 force {r['L2_force']:.3f}  L2 velocity {r['L2_velocity']:.4f}  "
+          f"peak {r['peak_force_N_per_m']:.0f} N/m at {1e3 * r['peak_time_s']:.1f} ms"
+          + (f"  (included run {out_dir})" if included else ""), flush=True)
+    return r
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dx", default="0.01,0.005")
@@ -47,18 +60,9 @@ def main():
                 subprocess.run([str(ROOT / "build/bin/sph-ale"), "run", str(ROOT / "examples/wedge_entry/wedge.toml"),
                                 "--out", str(d), "--set", f"numerics.dx={dx}", "--set", f"numerics.order={order}",
                                 "--set", "output.vtk=false", "--set", "output.progress=false"], check=True)
-            *_, r = analyse(d)
-            rows.append(r)
-            print(f"order {order}  dx {dx:<7g} particles {r['particles']:>7}  steps {r['steps']:>5}  "
-                  f"wall {r['wall_s']:8.1f} s  {r['particle_steps_per_s']:.3g} p-steps/s  "
-                  f"L2 force {r['L2_force']:.3f}  L2 velocity {r['L2_velocity']:.4f}  "
-                  f"peak {r['peak_force_N_per_m']:.0f} N/m at {1e3 * r['peak_time_s']:.1f} ms", flush=True)
+            rows.append(report(d))
     for d in a.include:
-        *_, r = analyse(Path(d))
-        r["included"] = True
-        rows.append(r)
-        print(f"order {r['order']}  dx {r['dx']:<7g} (included run {d})  wall {r['wall_s']:8.1f} s  "
-              f"L2 force {r['L2_force']:.3f}", flush=True)
+        rows.append(report(Path(d), included=True))
     for order in sorted({r["order"] for r in rows}):
         rs = sorted((r for r in rows if r["order"] == order), key=lambda r: -r["dx"])
         for p, q in zip(rs, rs[1:]):

@@ -5,6 +5,7 @@ Forces are per metre of span (the 2-D runs give N/m; the measured section force 
 by its 0.2 m length in the reference file). The keel touches the water at t = 0."""
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -15,9 +16,18 @@ from .reference import load_csv
 RHO, V0, BETA_DEG = 1000.0, 6.15, 30.0
 
 
+SECTION_M = 0.2  # length of the rig's force-measuring section
+
+
+@functools.cache
+def _force_table():
+    """The reference file of the section forces, read once per process."""
+    return load_csv("wedge_zhao1997_force_byeye.csv")
+
+
 def zhao_force():
-    r = load_csv("wedge_zhao1997_force_byeye.csv")
-    return np.asarray(r["t_s"], float), np.asarray(r["F_measured_per_m_N_per_m"], float)
+    r = _force_table()  # copies: callers may modify what they get
+    return np.array(r["t_s"], float), np.array(r["F_measured_per_m_N_per_m"], float)
 
 
 def zhao_bem_force():
@@ -25,8 +35,8 @@ def zhao_bem_force():
     BEM curve, read by eye as the measurement), per metre: not an experiment, but the 2-D
     flow our runs solve; the 3-D end effects of the 1 m rig keep the measured section force
     below it (peak 5150 N against 6650 N on the 0.2 m section)."""
-    r = load_csv("wedge_zhao1997_force_byeye.csv")
-    return np.asarray(r["t_s"], float), np.asarray(r["F_nonlinear2D_section_N"], float) / 0.2
+    r = _force_table()
+    return np.array(r["t_s"], float), np.array(r["F_nonlinear2D_section_N"], float) / SECTION_M
 
 
 def zhao_velocity():
