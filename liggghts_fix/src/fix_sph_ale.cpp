@@ -22,6 +22,7 @@
 #include "modify.h"
 #include "neighbor.h"
 #include "scene.hpp"
+#include "sph_ale/simulation.hpp"
 #include "sph_ale/thread_count.hpp"
 #include "sph_ale/wall_geometry.hpp"
 #include "tri_mesh.h"
@@ -718,6 +719,7 @@ void FixSphAle::write_summary() const {
         {"max_speed_m_s", tot.max_speed},
         {"max_speed_seen_m_s", solver_->max_speed_seen()},
         {"fluid_mass", tot.mass},
+        {"particle_mass_spread", sph_ale::particle_mass_spread_json(tot)},
         {"fluid_particles_removed_inside_bodies", counts[1]},
         {"wall_penetrations", counts[2]},
         {"wall_penetration_max_depth_m", penetration_depth},

@@ -55,6 +55,12 @@ class CsvSeries {
 
 }  // namespace
 
+nlohmann::json particle_mass_spread_json(const FluidTotals& totals) {
+  return {{"std_over_mean", totals.mass_std_over_mean},
+          {"min_over_mean", totals.mass_min_over_mean},
+          {"max_over_mean", totals.mass_max_over_mean}};
+}
+
 RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name,
                           RunExtension* ext) {
   const auto t_setup = Clock::now();
@@ -228,6 +234,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   metrics["wall_penetrations"] = solver.wall_penetrations();
   metrics["wall_penetration_max_depth_m"] = solver.wall_penetration_max_depth();
   metrics["mass_relative_change"] = initial.mass > 0 ? (fin.mass - initial.mass) / initial.mass : 0.0;
+  metrics["particle_mass_spread"] = particle_mass_spread_json(fin);
   metrics["momentum_final"] = vec_json(fin.momentum, dim);
   nlohmann::json walls = nlohmann::json::object();
   const auto forces = solver.elements().owner_forces();

@@ -501,22 +501,37 @@ void Solver::restore_step_start(BoundaryMotion* motion) {
 FluidTotals Solver::totals() const {
   const Particles& P = particles_;
   FluidTotals t;
+  double mass_sq = 0.0, m_min = std::numeric_limits<double>::infinity(), m_max = 0.0;
   for (std::size_t i = 0; i < owned(); ++i) {
     t.mass += P.m[i];
+    mass_sq += P.m[i] * P.m[i];
+    m_min = std::min(m_min, P.m[i]);
+    m_max = std::max(m_max, P.m[i]);
     t.momentum += P.mom[i];
     const Vec3 u = P.mom[i] / P.m[i];
     t.kinetic_energy += 0.5 * P.m[i] * u.squaredNorm();
     t.max_speed = std::max(t.max_speed, u.norm());
     t.max_position = t.max_position.cwiseMax(P.x[i]);
   }
+  t.particles = static_cast<double>(owned());
   if (decomp_) {
-    double v[5] = {t.mass, t.momentum.x(), t.momentum.y(), t.momentum.z(), t.kinetic_energy};
-    decomp_->sum(v, 5);
+    double v[7] = {t.mass, t.momentum.x(), t.momentum.y(), t.momentum.z(), t.kinetic_energy, mass_sq, t.particles};
+    decomp_->sum(v, 7);
     t.mass = v[0];
     t.momentum = Vec3(v[1], v[2], v[3]);
     t.kinetic_energy = v[4];
+    mass_sq = v[5];
+    t.particles = v[6];
     t.max_speed = decomp_->max(t.max_speed);
     for (int d = 0; d < 3; ++d) t.max_position[d] = decomp_->max(t.max_position[d]);
+    m_min = -decomp_->max(-m_min);
+    m_max = decomp_->max(m_max);
+  }
+  if (t.particles > 0.0 && t.mass > 0.0) {
+    const double mean = t.mass / t.particles;
+    t.mass_std_over_mean = std::sqrt(std::max(mass_sq / t.particles - mean * mean, 0.0)) / mean;
+    t.mass_min_over_mean = m_min / mean;
+    t.mass_max_over_mean = m_max / mean;
   }
   return t;
 }

@@ -131,3 +131,21 @@ TEST(ClosedBoxConservation, WallRenormalisationImbalanceIsBounded) {
     EXPECT_LT(imbalance, 0.15) << "dim " << dim;
   }
 }
+
+TEST(FluidTotals, ParticleMassSpreadRelativeToTheMean) {
+  Solver s(base_config(2, 2));
+  Particles& P = s.particles();
+  const FluidTotals lattice = s.totals();
+  EXPECT_LT(lattice.mass_std_over_mean, 1e-12);  // a free block: every particle rho0 dx^2
+  EXPECT_NEAR(lattice.mass_min_over_mean, 1.0, 1e-12);
+  // half the particles at 1.5 m, half at 0.5 m: mean m, std 0.5 m, min 0.5, max 1.5
+  const double m = P.m[0];
+  const std::size_t n = P.size() - P.size() % 2;
+  P.resize(n);
+  for (std::size_t i = 0; i < n; ++i) P.m[i] = (i % 2 ? 1.5 : 0.5) * m;
+  const FluidTotals t = s.totals();
+  EXPECT_EQ(t.particles, static_cast<double>(n));
+  EXPECT_NEAR(t.mass_std_over_mean, 0.5, 1e-12);
+  EXPECT_NEAR(t.mass_min_over_mean, 0.5, 1e-12);
+  EXPECT_NEAR(t.mass_max_over_mean, 1.5, 1e-12);
+}

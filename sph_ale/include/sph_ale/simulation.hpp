@@ -11,6 +11,11 @@ namespace sph_ale {
 
 class Solver;
 class BoundaryMotion;
+struct FluidTotals;
+
+// summary.json's metrics.particle_mass_spread: the particle masses relative to their mean
+// (std, min, max), which the ALE mass fluxes let drift apart from the lattice's.
+nlohmann::json particle_mass_spread_json(const FluidTotals& totals);
 
 // More state in a run (the coupling's rigid bodies): the run loop calls these hooks.
 class RunExtension {

@@ -61,6 +61,10 @@ struct FluidTotals {
   double kinetic_energy = 0.0;
   double max_speed = 0.0;
   Vec3 max_position = Vec3::Constant(-1e300);
+  // the spread of the particle masses, which the ALE mass fluxes let drift apart from the
+  // lattice's (relative to their mean; 0 / 1 / 1 without particles)
+  double particles = 0.0;
+  double mass_std_over_mean = 0.0, mass_min_over_mean = 1.0, mass_max_over_mean = 1.0;
 };
 
 class DomainDecomposition;
