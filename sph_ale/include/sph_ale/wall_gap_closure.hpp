@@ -15,6 +15,11 @@
 // between two solids (an element facing the nearest one, surfaces_face(), within 1.5 dx
 // of the particle): pulled into the gap under a sinking square, the particles held it
 // 0.6 dx above the bed (the film there is film_pressure.hpp's). Solver::apply_wall_gap_closure.
+// Its cost: the fluid flows through the pulled particles, so their masses drift apart with
+// each push and pull of a landing (a dropped square at dx 0.01 m: 0.18-4.8 x the lattice
+// mass at 4.5 s, metrics.particle_mass_spread; with the particle shifting it then blew up
+// at 5.85 s). Moving the particles with their mass instead keeps the masses but held the
+// light square flat (docs/bodies.md, branch experiment/gap-closure-displacement).
 // A geometric distance rather than the consistency factor: f_k measured the gap on flat
 // walls, but beside a convex body (a sphere of 6 dx) it pulled the fluid in too far and
 // the spheres floated 7-16 % deep.
