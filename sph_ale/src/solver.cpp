@@ -524,7 +524,7 @@ FluidTotals Solver::totals() const {
     t.particles = v[6];
     t.max_speed = decomp_->max(t.max_speed);
     for (int d = 0; d < 3; ++d) t.max_position[d] = decomp_->max(t.max_position[d]);
-    m_min = -decomp_->max(-m_min);
+    decomp_->min(&m_min, 1);
     m_max = decomp_->max(m_max);
   }
   if (t.particles > 0.0 && t.mass > 0.0) {
