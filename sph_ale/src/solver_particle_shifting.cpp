@@ -7,8 +7,8 @@
 //              wall-normal part on a flat wall, so particles are not pushed into walls)
 //   dr_i     = -A h^2 grad C_i,   |dr_i| <= 0.05 h per step,
 // none at the free surface (|grad C_i| h > 0.3; a lattice's top row has 0.47-0.63) nor
-// within a support of it. Each particle keeps its mass and momentum (both stay exactly
-// conserved). Its volume at the new place, from the ALE volume equation for the displacement
+// within a support of it or of an open boundary's elements. Each particle keeps its mass
+// and momentum (both stay exactly conserved). Its volume at the new place, from the ALE volume equation for the displacement
 // and a Taylor step of the pressure along its MUSCL gradient:
 //   w_i' = m_i / rho(p_i + grad p_i . dr_i) * (1 + sum_j w_j (dr_j - dr_i) . grad_i W_ij)
 // (every particle whose neighbours moved, unshifted ones included; without the dilation term
@@ -68,6 +68,11 @@ void Solver::shift_particles() {
     bool near_surface = shift_surface_[i] != 0;
     for (std::size_t k = pair_start_[i]; k < pair_start_[i + 1] && !near_surface; ++k)
       near_surface = shift_surface_[pair_j_[k]] != 0;
+    // nor within a support of an open boundary: particles are created there at the spacing
+    // dx and leave there, and a shift would move them against the flow (an inflow then
+    // created 10 % fewer particles: the channel's depth and fluxes 12-13 % off)
+    for (std::size_t k = wall_start_[i]; k < wall_start_[i + 1] && !near_surface; ++k)
+      near_surface = elements_.open(wall_b_[k]);
     if (near_surface) {
       shift_dr_[i].setZero();
       continue;

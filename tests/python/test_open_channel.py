@@ -238,3 +238,21 @@ def test_two_ranks_match_one_rank(tmp_path, sph_ale_exe, repo_root):
         assert ob2[name]["mass_kg"] == pytest.approx(ob1[name]["mass_kg"], rel=1e-9)
     assert front2 == pytest.approx(front1, rel=1e-9)
     assert mom2[0] == pytest.approx(mom1[0], rel=1e-6)
+
+
+def test_particle_shifting_leaves_the_open_boundaries_alone(run_scene, repo_root, tmp_path):
+    """numerics.particle_shifting (off by default) does not shift particles within a kernel
+    support of an open boundary: there the inflow creates rows at the spacing dx, and a
+    shift moved them against the flow. Measured over the full 12 s (2026-12-24): before,
+    5386 particles created instead of 6000, depth and fluxes 12-13 % off; after, 5990,
+    inflow +0.44 %, outflow +0.54 %, depth -0.21 %, velocity -0.32 %, bed -0.15 %. Here
+    4 s: one row each dx / U = 0.04 s is 2000 particles, and the mass balance to round-off."""
+    _, summary = run_scene(repo_root / "examples/open_channel/channel.toml", tmp_path,
+                           sets=["output.progress=false", "numerics.t_end=4.0",
+                                 "numerics.particle_shifting=0.03"])
+    assert summary["status"] == "completed"
+    ob = summary["metrics"]["open_boundaries"]
+    assert abs(ob["inlet"]["particles"] - 2000) <= 15, ob
+    r = analyse_channel(tmp_path, H, U, window=(3.0, 4.0))
+    assert abs(r["mass_balance_error"]) < 1e-10, r["mass_balance_error"]
+    assert abs(r["depth_mean_rel"]) < 0.01 and abs(r["rate_in_rel"]) < 0.01, r
