@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from .bodies import read_body_csv, running_mean
-from .outputs import read_summary, read_vtk
+from .outputs import read_pvd, read_summary, read_vtk
 
 RHO_W, G, SIDE = 1000.0, 9.81, 0.1
 
@@ -27,14 +27,27 @@ def corner_down_draft(s: float, a: float = SIDE) -> float:
     return a * math.sqrt(s) if s <= 0.5 else a * (math.sqrt(2.0) - math.sqrt(1.0 - s))
 
 
+def _level_of_frame(frame, dx, x_lo, x_hi) -> float:
+    X = read_vtk(frame)["points"]
+    strip = (X[:, 0] > x_lo) & (X[:, 0] < x_hi)
+    return float(X[strip, 1].max() + 0.5 * dx)
+
+
 def water_level(out_dir, x_lo=0.02, x_hi=0.12) -> float:
     """Free-surface height from the last particle frame: the highest particle in a strip
     away from the body, plus dx/2 (particles sit half a spacing below the surface)."""
     s = read_summary(out_dir)
     frames = sorted(Path(out_dir).glob("fluid_*.vtu"))
-    X = read_vtk(frames[-1])["points"]
-    strip = (X[:, 0] > x_lo) & (X[:, 0] < x_hi)
-    return float(X[strip, 1].max() + 0.5 * s["dx"])
+    return _level_of_frame(frames[-1], s["dx"], x_lo, x_hi)
+
+
+def mean_water_level(out_dir, t_from: float, x_lo=0.02, x_hi=0.12) -> float:
+    """The level of water_level averaged over the frames from t_from on: one frame's
+    reading moves by about dx/10 as the surface particles jostle (1.4 % of the light
+    square's draft at dx 0.01 m)."""
+    s = read_summary(out_dir)
+    levels = [_level_of_frame(f, s["dx"], x_lo, x_hi) for t, f in read_pvd(Path(out_dir) / "fluid.pvd") if t >= t_from]
+    return float(np.mean(levels))
 
 
 def smoothed_contact_force(b, width=0.1):

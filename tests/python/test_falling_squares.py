@@ -1,6 +1,9 @@
-"""Falling squares (paper 5.4; issue 3) at CI resolution: dx = 0.02 m (5 particles across
-the square), 4 s (the last second is evaluated: the heavy square settles flat on its film by 2.5 s), with the example's scene (a 0.1 m square released 5 cm above a
-0.5 m x 0.5 m water column, tilted 10 deg, all three degrees of freedom free).
+"""Falling squares (paper 5.4; issue 3) with the scheme's default numerics at dx = 0.02 m
+(5 particles across the square), 4 s (the last second is evaluated: the heavy square
+settles flat on its film by 2.5 s), on the example's scene (a 0.1 m square released 5 cm
+above a 0.5 m x 0.5 m water column, tilted 10 deg, all three degrees of freedom free) with
+its particle shifting switched off. test_falling_squares_shifted.py runs the example as it
+is (shifting on) at dx 0.01 m, where the light and neutral squares meet their targets.
 
 Targets (issue 3): density 500 settles at the Archimedes draft within 2 % in its stable
 corner-down orientation (45 deg) within 3 deg; 1000 stays submerged and nearly at rest;
@@ -15,7 +18,10 @@ from sph_post import squares
 from sph_post.bodies import read_body_csv
 from sph_post.outputs import read_summary, read_vtk
 
-SETS = ["numerics.dx=0.02", "numerics.t_end=4.0", "output.progress=false", "output.interval=0.05"]
+# the scheme's defaults: the example scene sets numerics.particle_shifting, which these tests
+# (pinned before it, at a resolution where it holds the light square flat) switch off
+DEFAULTS = ["numerics.particle_shifting=0"]
+SETS = ["numerics.dx=0.02", "numerics.t_end=4.0", "output.progress=false", "output.interval=0.05"] + DEFAULTS
 
 
 @pytest.fixture(scope="module")
@@ -129,7 +135,7 @@ def test_square_resting_on_the_bed_from_the_start_feels_its_buoyancy(run_scene, 
     error above is the fluid's state after the landing, not the load model)."""
     sets = ["numerics.dx=0.02", "numerics.t_end=2.0", "output.progress=false", "output.interval=0.05",
             "body.0.density=2000", "body.0.position=[0.25, 0.05]", "body.0.angle_deg=0",
-            'body.0.locks=["x", "y", "rz"]']
+            'body.0.locks=["x", "y", "rz"]'] + DEFAULTS
     run_scene(repo_root / "examples/falling_squares/falling_square.toml", tmp_path, sets=sets)
     b = read_body_csv(tmp_path, "square")
     t = np.asarray(b["t"])
@@ -150,7 +156,7 @@ def test_light_square_released_at_its_archimedes_position_keeps_it(run_scene, re
     over-pressured fluid left by the impact (docs/bodies.md): the excess is the landing's,
     not the equilibrium's."""
     sets = ["numerics.dx=0.02", "numerics.t_end=3.0", "output.progress=false", "output.interval=0.5",
-            "body.0.density=500", "body.0.position=[0.25, 0.5]", "body.0.angle_deg=45"]
+            "body.0.density=500", "body.0.position=[0.25, 0.5]", "body.0.angle_deg=45"] + DEFAULTS
     cp, summary = run_scene(repo_root / "examples/falling_squares/falling_square.toml", tmp_path, sets=sets)
     # the fluid touches it: clearance 0.76 dx, no void (a dropped square: 1.79 dx, all void)
     body = summary["metrics"]["bodies"]["square"]
@@ -191,7 +197,7 @@ def test_void_under_a_fixed_body_closes(run_scene, repo_root, tmp_path):
     path.write_text(scene.replace(block, blocks))
     sets = ["numerics.dx=0.02", "numerics.t_end=3.0", "output.progress=false", "output.interval=0.5",
             "body.0.density=500", "body.0.position=[0.25, 0.49]", "body.0.angle_deg=0",
-            'body.0.locks=["x", "y", "rz"]']
+            'body.0.locks=["x", "y", "rz"]'] + DEFAULTS
     out = tmp_path / "out"
     run_scene(path, out, sets=sets)
     frames = sorted(out.glob("fluid_*.vtu"))
