@@ -180,6 +180,11 @@ const std::vector<KeySpec>& keys() {
                       "kernel support of the free surface; mass and momentum unchanged; 0 = off "
                       "(docs/bodies.md: what it changes)", .min = 0.0,
        .set = [](Target& t, const Value& v) { t.cfg.particle_shifting = v.number; }},
+      {.path = "numerics.constant_mass", .type = T::Boolean, .default_text = "false",
+       .description = "keep every particle's mass: the Riemann interface velocity changes the "
+                      "particle volumes instead (Zhang, Hu & Adams 2017); false = the ALE mass "
+                      "fluxes of Vila 1999; not with numerics.wall_gap_closure",
+       .set = [](Target& t, const Value& v) { t.cfg.constant_mass = v.boolean; }},
       {.path = "numerics.wall_min_pressure", .type = T::Number, .default_text = "-1e30", .unit = "Pa",
        .description = "lower bound of the wall pressure P* (walls do not pull below it); "
                       "-1e30 = off",

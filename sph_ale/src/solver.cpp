@@ -42,6 +42,10 @@ Solver::Solver(const SimConfig& config)
   if (config_.dimension != 2 && config_.dimension != 3)
     throw std::invalid_argument("dimension must be 2 or 3, got " + std::to_string(config_.dimension));
   if (!(config_.dx > 0.0)) throw std::invalid_argument("numerics.dx must be > 0");
+  if (config_.constant_mass && config_.wall_gap_closure > 0.0)
+    throw std::invalid_argument("numerics.constant_mass needs the Lagrangian transport velocity: "
+                                "numerics.wall_gap_closure = " + std::to_string(config_.wall_gap_closure) +
+                                " moves particles relative to the fluid; set one of them off");
   if (config_.c0 <= 0.0) config_.c0 = automatic_c0(config_);
   if (config_.blocks.empty() && !(config_.c0 > 0.0)) config_.c0 = 1.0;  // no fluid: unused
   if (!(config_.c0 > 0.0))

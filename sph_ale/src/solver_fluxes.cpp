@@ -5,6 +5,9 @@
 //   d(m u)_i/dt = - sum_j F^q_ij + 2 w_i sum_b s_b p*_ib W~_ib n_b + m_i g,
 //                 F^q_ij = 2 w_i w_j |W'_ij| (rho* (u*_n - s_ij) u* + p* e_ij)
 //   dw_i/dt     = w_i [sum_j w_j (u0_j - u0_i) . grad W_ij - sum_b s_b (u_b - u0_i) . n_b W~_ib]
+// With numerics.constant_mass (Zhang, Hu & Adams 2017, J. Comput. Phys. 340) F^m_ij / rho*
+// is a volume flux instead: dm_i/dt = 0, dw_i/dt gains + sum_j 2 w_i w_j |W'_ij| (u*_n - s_ij)
+// and F^q_ij = 2 w_i w_j |W'_ij| p* e_ij.
 // where s_ij = (u0_i + u0_j) / 2 . e_ij, (rho*, u*, p*) solve the linearised Riemann
 // problem (riemann.hpp) between MUSCL-reconstructed states (reconstruction.hpp) and p*_ib
 // the partial Riemann problem at wall element b. The momentum rate is multiplied by the
@@ -133,6 +136,7 @@ template <int Dim, bool Muscl, Limiter Lim>
 void Solver::compute_pair_fluxes() {
   const Particles& P = particles_;
   const std::size_t n = owned();
+  const bool constant_mass = config_.constant_mass;
 #pragma omp parallel for schedule(dynamic, 256) if (parallel_)
   for (std::size_t a = 0; a < n; ++a) {
     using VecD = Eigen::Matrix<double, Dim, 1>;
@@ -182,9 +186,14 @@ void Solver::compute_pair_fluxes() {
       const StarStateT<VecD> st = solve_pair_riemann(L, R, e, s, inv_ca2, inv_cb2);
       const double rel = st.un - s;
       const double scale = wa2 * P.w[b] * dw;
-      pair_flux_m_[k] = scale * st.rho * rel;
       Vec3 mom = Vec3::Zero();  // z stays 0 in 2D
-      mom.template head<Dim>() = scale * (st.rho * rel * st.u + st.p * e);
+      if (constant_mass) {  // the volume flux 2 w_a w_b |W'| (u*_n - s): enters a, leaves b
+        pair_flux_m_[k] = scale * rel;
+        mom.template head<Dim>() = scale * st.p * e;
+      } else {
+        pair_flux_m_[k] = scale * st.rho * rel;
+        mom.template head<Dim>() = scale * (st.rho * rel * st.u + st.p * e);
+      }
       pair_flux_mom_[k] = mom;
     }
   }
@@ -230,6 +239,12 @@ void Solver::compute_fluxes() {
         dmom += pair_flux_mom_[r];
       }
     }
+    // constant masses: the pair values are volume fluxes, entering the lower index
+    double dw_riemann = 0.0;
+    if (config_.constant_mass) {
+      dw_riemann = -dm;
+      dm = 0.0;
+    }
     // boundary surface elements: partial Riemann problems
     Vec3 dmom_wall = Vec3::Zero();
     const double phi = wall_damping_factor(i);
@@ -252,7 +267,7 @@ void Solver::compute_fluxes() {
     }
     P.dm_dt[i] = dm;
     P.dmom_dt[i] = wall_renorm_[i] * (dmom + wi * dmom_wall) + wall_surface_force_[i] + P.m[i] * g;
-    P.dw_dt[i] = wi * dw;
+    P.dw_dt[i] = wi * dw + dw_riemann;
     P.dx_dt[i] = P.u0[i];
   }
 }

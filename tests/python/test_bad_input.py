@@ -222,6 +222,8 @@ BAD_2D = [
     ("set_unknown_limiter", scene_2d(), ["numerics.limiter=nolimiter"],
      ["nolimiter"]),
     ("set_vector_wrong_length", scene_2d(), ["fluid.gravity=[0,-9.81,0]"], ["fluid.gravity"]),
+    ("constant_mass_with_gap_closure", scene_2d(),
+     ["numerics.constant_mass=true", "numerics.wall_gap_closure=0.03"], ["numerics.constant_mass"]),
 ]
 
 

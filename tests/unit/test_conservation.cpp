@@ -76,6 +76,46 @@ INSTANTIATE_TEST_SUITE_P(Orders, FreeSpaceConservation,
                          ::testing::Values(std::make_tuple(2, 1), std::make_tuple(2, 2),
                                            std::make_tuple(3, 2)));
 
+// numerics.constant_mass (Zhang, Hu & Adams 2017): every particle keeps its mass to
+// round-off, total momentum to round-off, and the Riemann volume fluxes move volume between
+// particles without creating any: on the perturbed block the total volume changes as with
+// the ALE mass fluxes (the transport term is the same), measured below.
+TEST(FreeSpaceConservation, ConstantMassKeepsEachParticleMass) {
+  for (int dim : {2, 3}) {
+    SimConfig c = base_config(dim, 2);
+    Solver vila(c);
+    c.constant_mass = true;
+    Solver fixed(c);
+    perturb(vila, dim);
+    perturb(fixed, dim);
+    const std::vector<double> m0 = fixed.particles().m;
+    const FluidTotals t0 = fixed.totals();
+    double v0 = 0.0;
+    for (double w : fixed.particles().w) v0 += w;
+    for (int k = 0; k < 30; ++k) {
+      vila.step();
+      fixed.step();
+    }
+    const FluidTotals t1 = fixed.totals();
+    // (the RK3 stages form a0 m + a1 m with a0 + a1 = 1: round-off only)
+    for (std::size_t i = 0; i < m0.size(); ++i)
+      ASSERT_LT(std::abs(fixed.particles().m[i] / m0[i] - 1.0), 1e-14) << "particle " << i;
+    EXPECT_LT((t1.momentum - t0.momentum).norm() / (t0.mass * 1.0), 1e-12);
+    double v_fixed = 0.0, v_vila = 0.0;
+    for (double w : fixed.particles().w) v_fixed += w;
+    for (double w : vila.particles().w) v_vila += w;
+    std::printf("%dD total volume change: constant mass %.3e, ALE mass fluxes %.3e\n", dim, v_fixed / v0 - 1.0,
+                v_vila / v0 - 1.0);
+    // the Riemann volume fluxes cancel pairwise: the totals differ only by the slightly
+    // different states (measured 4.2e-6 in 2D, 6e-7 in 3D, against changes of 1e-5 / 1.2e-4)
+    EXPECT_NEAR(v_fixed / v0, v_vila / v0, 2e-5);
+    // and the masses do move under the ALE fluxes (the test would not see a no-op)
+    double moved = 0.0;
+    for (std::size_t i = 0; i < m0.size(); ++i) moved = std::max(moved, std::abs(vila.particles().m[i] / m0[i] - 1.0));
+    EXPECT_GT(moved, 1e-6);
+  }
+}
+
 struct ClosedBoxRun {
   double mass_change;  // relative
   Vec3 momentum_change;

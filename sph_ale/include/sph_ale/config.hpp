@@ -112,6 +112,12 @@ struct SimConfig {
   // unchanged. A; 0 = off (the default: a 2D tank at rest drifts to 8e-3 m/s over 60 s with
   // A = 0.03; docs/bodies.md).
   double particle_shifting = 0.0;
+  // Constant particle masses (solver_fluxes.cpp): the Riemann solver's interface velocity
+  // moves volume between particles instead of mass (dm_i/dt = 0, the pair's
+  // 2 w_i w_j |W'| (u*_n - s_ij) enters dw_i/dt and leaves dw_j/dt; the momentum flux is
+  // p* alone), the Riemann-SPH form of Zhang, Hu & Adams 2017. Needs the Lagrangian
+  // transport velocity (no wall gap closure). false = Vila's mass fluxes (the default).
+  bool constant_mass = false;
   // Lower bound of the partial-Riemann wall pressure P*: a wall pushes but does not pull
   // fluid below this (gauge) pressure. Off by default: a floor at 0 Pa changed the wedge
   // force by 2 % only and made the dam break at cfl = 3 blow up (tests/python/test_stability.py).
