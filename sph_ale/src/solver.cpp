@@ -389,6 +389,7 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
   if (motion) motion->end_step(time_ + dt, dt, elements_);
   shift_particles();
   penetrations_ += enforce_impermeability();
+  remove_trapped_particles();  // uses the element grid enforce_impermeability built
   apply_open_boundaries();  // after enforce_impermeability, which rebuilds the element grid
   time_ += dt;
   ++steps_;
@@ -435,6 +436,55 @@ std::size_t Solver::enforce_impermeability() {
     ++count;
   }
   return count;
+}
+
+// With constant masses (numerics.constant_mass) a particle caught where two solids close
+// on each other (a body settling onto the bed) cannot give its mass to its neighbours as the
+// ALE mass fluxes let it, and is squeezed through a wall (the heavy falling square at dx
+// 0.01 m: through the bed at 2.4 s). It is removed once two facing surfaces of different
+// owners (n_b . n_c < -0.5), both in front of it within their footprints, are less than dx/2
+// apart there: no room for a particle. The mass removed is reported (summary.json).
+void Solver::remove_trapped_particles() {
+  if (!config_.constant_mass || elements_.size() == 0) return;
+  Particles& P = particles_;
+  const SurfaceElements& E = elements_;
+  const std::size_t n = owned();
+  const double room = 0.5 * config_.dx;
+  const double half = config_.dimension == 2 ? 0.5 : 0.5 * std::sqrt(2.0);
+  trapped_.assign(n, 0);
+  std::size_t found = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    struct Face { double d; std::size_t b; };
+    Face faces[32];
+    int count = 0;
+    element_grid_.for_each_near(P.x[i], [&](std::size_t b) {
+      if (E.open(b) || count == 32) return;
+      const Vec3 r = P.x[i] - E.x[b];
+      const double d = r.dot(E.n[b]);
+      if (d < -0.1 * room || d > room) return;  // (a squeezed particle may sit a little behind)
+      const double size = config_.dimension == 2 ? E.area[b] : std::sqrt(E.area[b]);
+      if ((r - d * E.n[b]).norm() > half * size) return;
+      faces[count++] = Face{d, b};
+    });
+    for (int a = 0; a < count && !trapped_[i]; ++a)
+      for (int c = a + 1; c < count; ++c) {
+        const std::size_t b1 = faces[a].b, b2 = faces[c].b;
+        if (E.owner[b1] != E.owner[b2] && E.n[b1].dot(E.n[b2]) < -0.5 && faces[a].d + faces[c].d < room) {
+          trapped_[i] = 1;
+          break;
+        }
+      }
+    if (trapped_[i]) {
+      ++found;
+      trapped_mass_ += P.m[i];
+    }
+  }
+  if (found == 0) return;
+  trapped_removed_ += found;
+  P.resize(n);  // the halo is rebuilt at the next stage
+  P.remove_unless([&](std::size_t i) { return !trapped_[i]; });
+  if (decomp_) n_owned_ = P.size();
+  lists_renumbered_ = true;
 }
 
 std::optional<BlowUp> Solver::check_state() const {

@@ -154,6 +154,10 @@ class Solver {
   void element_clearance(std::vector<double>& clearance) const;
   double max_speed_seen() const { return max_speed_seen_; }
   std::size_t wall_penetrations() const { return penetrations_; }
+  // With numerics.constant_mass: particles removed where two solids closed on them
+  // (remove_trapped_particles), and their mass (this rank's).
+  std::size_t trapped_particles_removed() const { return trapped_removed_; }
+  double trapped_mass_removed() const { return trapped_mass_; }
   // Film loads of the last evaluated stage (film_pressure.hpp).
   const FilmPressureStats& film_pressure() const { return film_; }
   double wall_penetration_max_depth() const { return max_penetration_depth_; }
@@ -190,6 +194,7 @@ class Solver {
   void apply_wall_gap_closure();
   void shift_particles();
   std::size_t enforce_impermeability();
+  void remove_trapped_particles();
   // T_i, the response of i's pressure force to a linear pressure; false where det T_i is
   // too far from 1 to invert
   bool wall_response(std::size_t i, const Mat3& t_pairs, Mat3& T) const;
@@ -274,6 +279,9 @@ class Solver {
   double time_ = 0.0;
   std::size_t steps_ = 0;
   std::size_t penetrations_ = 0;
+  std::size_t trapped_removed_ = 0;
+  double trapped_mass_ = 0.0;
+  std::vector<char> trapped_;
   double max_penetration_depth_ = 0.0;
   double max_signal_ = 0.0, max_accel_ = 0.0;
   double max_speed_seen_ = 0.0;
