@@ -2,8 +2,8 @@
 (5 particles across the square), 4 s (the last second is evaluated: the heavy square
 settles flat on its film by 2.5 s), on the example's scene (a 0.1 m square released 5 cm
 above a 0.5 m x 0.5 m water column, tilted 10 deg, all three degrees of freedom free) with
-its particle shifting switched off. test_falling_squares_shifted.py runs the example as it
-is (shifting on) at dx 0.01 m, where the light and neutral squares meet their targets.
+its particle shifting and constant masses switched off. test_falling_squares_example.py
+runs the example as it is at dx 0.01 m, where all three squares meet their targets.
 
 Targets (issue 3): density 500 settles at the Archimedes draft within 2 % in its stable
 corner-down orientation (45 deg) within 3 deg; 1000 stays submerged and nearly at rest;
@@ -18,9 +18,10 @@ from sph_post import squares
 from sph_post.bodies import read_body_csv
 from sph_post.outputs import read_summary, read_vtk
 
-# the scheme's defaults: the example scene sets numerics.particle_shifting, which these tests
-# (pinned before it, at a resolution where it holds the light square flat) switch off
-DEFAULTS = ["numerics.particle_shifting=0"]
+# the solver's defaults: the example scene sets numerics.particle_shifting and
+# numerics.constant_mass, which these tests (pinned before them, at a resolution where the
+# shifting holds the light square flat) switch off
+DEFAULTS = ["numerics.particle_shifting=0", "numerics.constant_mass=false"]
 SETS = ["numerics.dx=0.02", "numerics.t_end=4.0", "output.progress=false", "output.interval=0.05"] + DEFAULTS
 
 
