@@ -664,11 +664,14 @@ void FixSphAle::write_summary() const {
     if (owned[e] && E.owner[e] < static_cast<int>(wall_owners_))
       for (int d = 0; d < 3; ++d) wall_force[3 * E.owner[e] + d] += E.force[e][d];
   double penetration_depth = solver_->wall_penetration_max_depth();
-  long long counts[3] = {static_cast<long long>(solver_->owned()), static_cast<long long>(removed_inside_bodies_),
-                         static_cast<long long>(solver_->wall_penetrations())};
+  long long counts[4] = {static_cast<long long>(solver_->owned()), static_cast<long long>(removed_inside_bodies_),
+                         static_cast<long long>(solver_->wall_penetrations()),
+                         static_cast<long long>(solver_->trapped_particles_removed())};
+  double trapped_mass = solver_->trapped_mass_removed();
   MPI_Allreduce(MPI_IN_PLACE, wall_force.data(), static_cast<int>(wall_force.size()), MPI_DOUBLE, MPI_SUM, world);
   MPI_Allreduce(MPI_IN_PLACE, &penetration_depth, 1, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(MPI_IN_PLACE, counts, 3, MPI_LONG_LONG, MPI_SUM, world);
+  MPI_Allreduce(MPI_IN_PLACE, counts, 4, MPI_LONG_LONG, MPI_SUM, world);
+  MPI_Allreduce(MPI_IN_PLACE, &trapped_mass, 1, MPI_DOUBLE, MPI_SUM, world);
   const std::vector<sph_ale::OpenBoundaryTotals> open = solver_->open_boundary_totals();  // collective
   if (comm->me != 0) return;
 
@@ -723,6 +726,8 @@ void FixSphAle::write_summary() const {
         {"fluid_particles_removed_inside_bodies", counts[1]},
         {"wall_penetrations", counts[2]},
         {"wall_penetration_max_depth_m", penetration_depth},
+        {"particles_removed_in_closing_films", counts[3]},  // numerics.constant_mass only
+        {"mass_removed_in_closing_films_kg", trapped_mass},
         {"walls", walls},
         {"open_boundaries", open_json},
         {"bodies", bodies}}},

@@ -233,9 +233,15 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   metrics["kinetic_energy_J"] = fin.kinetic_energy;
   metrics["wall_penetrations"] = solver.wall_penetrations();
   metrics["wall_penetration_max_depth_m"] = solver.wall_penetration_max_depth();
-  if (cfg.constant_mass) {
-    metrics["particles_removed_in_closing_films"] = solver.trapped_particles_removed();
-    metrics["mass_removed_in_closing_films_kg"] = solver.trapped_mass_removed();
+  if (cfg.constant_mass) {  // (collective under MPI: every rank reaches this)
+    long long trapped = static_cast<long long>(solver.trapped_particles_removed());
+    double trapped_mass = solver.trapped_mass_removed();
+    if (decomp) {
+      trapped = decomp->sum(trapped);
+      decomp->sum(&trapped_mass, 1);
+    }
+    metrics["particles_removed_in_closing_films"] = trapped;
+    metrics["mass_removed_in_closing_films_kg"] = trapped_mass;
   }
   metrics["mass_relative_change"] = initial.mass > 0 ? (fin.mass - initial.mass) / initial.mass : 0.0;
   metrics["particle_mass_spread"] = particle_mass_spread_json(fin);
