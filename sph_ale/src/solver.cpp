@@ -96,9 +96,13 @@ void Solver::set_decomposition(DomainDecomposition* decomposition) {
 }
 
 std::size_t Solver::remove_particles(const std::function<bool(const Vec3&)>& remove) {
+  return remove_owned_if([&](std::size_t i) { return remove(particles_.x[i]); });
+}
+
+std::size_t Solver::remove_owned_if(const std::function<bool(std::size_t)>& remove) {
   Particles& P = particles_;
   P.resize(owned());  // the halo is rebuilt at the next stage
-  const std::size_t removed = P.remove_unless([&](std::size_t i) { return !remove(P.x[i]); });
+  const std::size_t removed = P.remove_unless([&](std::size_t i) { return !remove(i); });
   if (decomp_) n_owned_ = P.size();
   lists_renumbered_ = lists_renumbered_ || removed > 0;
   return removed;
@@ -405,13 +409,21 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
 // the Buchner dam break (dx = 0.02 m) there are 60, most of them the front-tip particle
 // grazing the bed at ~1e-6 m, the deepest 3.6e-4 m (0.02 dx); without the safeguard a
 // particle leaked out of the tank at t = 1.5 s.
+// r = x - x_b, d = r . n_b: x lies over element b's footprint (within half its size of the
+// centre across the normal; half its diagonal in 3D)
+bool Solver::within_footprint(std::size_t b, const Vec3& r, double d) const {
+  const SurfaceElements& E = elements_;
+  const double half = config_.dimension == 2 ? 0.5 : 0.5 * std::sqrt(2.0);
+  const double size = config_.dimension == 2 ? E.area[b] : std::sqrt(E.area[b]);
+  return (r - d * E.n[b]).norm() <= half * size;
+}
+
 std::size_t Solver::enforce_impermeability() {
   Particles& P = particles_;
   const SurfaceElements& E = elements_;
   if (E.size() == 0) return 0;
   element_grid_.build(E.x);
   const double support = kernel_.support();
-  const double half = config_.dimension == 2 ? 0.5 : 0.5 * std::sqrt(2.0);
   std::size_t count = 0;
   for (std::size_t i = 0; i < owned(); ++i) {
     double best_d = 0.0;
@@ -421,9 +433,7 @@ std::size_t Solver::enforce_impermeability() {
       const Vec3 r = P.x[i] - E.x[b];
       const double d = r.dot(E.n[b]);
       if (d >= 0.0 || d <= -support) return;
-      const double lateral = (r - d * E.n[b]).norm();
-      const double size = config_.dimension == 2 ? E.area[b] : std::sqrt(E.area[b]);
-      if (lateral > half * size) return;
+      if (!within_footprint(b, r, d)) return;
       if (d < best_d) { best_d = d; best_b = b; }
     });
     if (best_b == E.size()) continue;
@@ -450,7 +460,6 @@ void Solver::remove_trapped_particles() {
   const SurfaceElements& E = elements_;
   const std::size_t n = owned();
   const double room = 0.5 * config_.dx;
-  const double half = config_.dimension == 2 ? 0.5 : 0.5 * std::sqrt(2.0);
   trapped_.assign(n, 0);
   std::size_t found = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -462,8 +471,7 @@ void Solver::remove_trapped_particles() {
       const Vec3 r = P.x[i] - E.x[b];
       const double d = r.dot(E.n[b]);
       if (d < -0.1 * room || d > room) return;  // (a squeezed particle may sit a little behind)
-      const double size = config_.dimension == 2 ? E.area[b] : std::sqrt(E.area[b]);
-      if ((r - d * E.n[b]).norm() > half * size) return;
+      if (!within_footprint(b, r, d)) return;
       faces[count++] = Face{d, b};
     });
     for (int a = 0; a < count && !trapped_[i]; ++a)
@@ -480,11 +488,7 @@ void Solver::remove_trapped_particles() {
     }
   }
   if (found == 0) return;
-  trapped_removed_ += found;
-  P.resize(n);  // the halo is rebuilt at the next stage
-  P.remove_unless([&](std::size_t i) { return !trapped_[i]; });
-  if (decomp_) n_owned_ = P.size();
-  lists_renumbered_ = true;
+  trapped_removed_ += remove_owned_if([&](std::size_t i) { return trapped_[i] != 0; });
 }
 
 std::optional<BlowUp> Solver::check_state() const {

@@ -195,6 +195,9 @@ class Solver {
   void shift_particles();
   std::size_t enforce_impermeability();
   void remove_trapped_particles();
+  bool within_footprint(std::size_t b, const Vec3& r, double d) const;
+  // removes the owned particles i with remove(i), drops the halo; the number removed
+  std::size_t remove_owned_if(const std::function<bool(std::size_t)>& remove);
   // T_i, the response of i's pressure force to a linear pressure; false where det T_i is
   // too far from 1 to invert
   bool wall_response(std::size_t i, const Mat3& t_pairs, Mat3& T) const;
