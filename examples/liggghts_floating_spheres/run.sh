@@ -9,6 +9,7 @@
 #   Environment: TEND (simulated time, default 2.5 s), JOBS (runs at a time, default 1;
 #   with JOBS > 1 each run's fluid gets one thread), RHOS (default "500 920 2000"),
 #   PNG (figure, default docs/floating_spheres.png), EXTRA (more "-var NAME VALUE" words),
+#   SCENE (the fluid's scene file, default water.toml beside this script),
 #   RELEASE: "surface" (default: every sphere starts with its bottom at the still surface)
 #   or "archimedes" (a floating sphere starts with its centre at its Archimedes equilibrium
 #   below the still level, gap = -draft; the fluid inside it is removed at the start, so
@@ -34,6 +35,7 @@ JOBS="${JOBS:-1}"
 RHOS="${RHOS:-500 920 2000}"
 PNG="${PNG:-docs/floating_spheres.png}"
 RELEASE="${RELEASE:-surface}"
+SCENE="$(realpath "${SCENE:-$HERE/water.toml}")"
 PY=python3
 [ -x .venv/bin/python ] && PY=.venv/bin/python
 EXE="${LIGGGHTS_EXE:-build/bin/liggghts-sph}"
@@ -56,7 +58,7 @@ run_one() {  # dx rho
   local TIMEFORMAT='%R %U %S'
   { time (cd "$dir" && "$EXE" -in "$ROOT/$HERE/in.floating" -var out "$dir" -var rho "$rho" -var dx "$dx" \
       -var tend "$TEND" -var every "$every" -var L $L -var H $H -var d $D -var tc $TC -var threads $threads -var gap "$gap" \
-      -var scene "$ROOT/$HERE/water.toml" -var plate "$ROOT/$HERE/plate.stl" ${EXTRA:-} \
+      -var scene "$SCENE" -var plate "$ROOT/$HERE/plate.stl" ${EXTRA:-} \
       -log "$dir/log.liggghts" -screen "$dir/screen.txt" > "$dir/stdout.txt" 2>&1) || rc=$? ; } 2> "$dir/time.txt"
   read -r wall user sys < "$dir/time.txt"
   if [ $rc -ne 0 ] || grep -q ERROR "$dir/log.liggghts" "$dir/screen.txt"; then

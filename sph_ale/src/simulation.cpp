@@ -231,8 +231,16 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   metrics["max_speed_m_s"] = fin.max_speed;
   metrics["max_speed_seen_m_s"] = solver.max_speed_seen();
   metrics["kinetic_energy_J"] = fin.kinetic_energy;
-  metrics["wall_penetrations"] = solver.wall_penetrations();
-  metrics["wall_penetration_max_depth_m"] = solver.wall_penetration_max_depth();
+  {  // every rank counts its own particles' reflections (collective under MPI)
+    long long penetrations = static_cast<long long>(solver.wall_penetrations());
+    double depth = solver.wall_penetration_max_depth();
+    if (decomp) {
+      penetrations = decomp->sum(penetrations);
+      depth = decomp->max(depth);
+    }
+    metrics["wall_penetrations"] = penetrations;
+    metrics["wall_penetration_max_depth_m"] = depth;
+  }
   if (cfg.constant_mass) {  // (collective under MPI: every rank reaches this)
     long long trapped = static_cast<long long>(solver.trapped_particles_removed());
     double trapped_mass = solver.trapped_mass_removed();
