@@ -48,7 +48,7 @@ def load(out: Path, window: float):
 
 def table(all_runs):
     print(f"{'dx':>6s} {'rho':>5s} {'z_mean':>8s} {'level':>7s} {'draft':>7s} {'Archim.':>7s} {'err':>7s} "
-          f"{'err(lev.exp)':>12s} {'F_fluid/W':>9s} {'contact':>8s} {'sub.W':>7s} {'err':>7s} {'wall s':>7s}")
+          f"{'err(lev.exp)':>12s} {'err(p lev.)':>11s} {'F_fluid/W':>9s} {'contact':>8s} {'sub.W':>7s} {'err':>7s} {'wall s':>7s}")
     for dx, runs in all_runs:
         for rho, (_, res, _) in sorted(runs.items()):
             if "draft" in res:
@@ -56,10 +56,11 @@ def table(all_runs):
                 print(f"{dx:6.4f} {rho:5d} {res['z']['mean']:8.4f} {res['level']:7.4f} {dr['draft']:7.4f} "
                       f"{dr['archimedes']:7.4f} {100 * dr['relative_error']:6.1f}% "
                       f"{100 * res['draft_vs_expected_level']['relative_error']:11.1f}% "
+                      f"{100 * res['draft_vs_pressure_level']['relative_error']:10.1f}% "
                       f"{res['fluid_fz'] / res['weight']:9.4f} {'-':>8s} {'-':>7s} {'-':>7s} {res['wall_s']:7.0f}")
             else:
                 print(f"{dx:6.4f} {rho:5d} {res['z']['mean']:8.4f} {res['level']:7.4f} {'-':>7s} {'-':>7s} {'-':>7s} "
-                      f"{'-':>12s} {res['fluid_fz'] / res['weight']:9.4f} {res['contact_fz']:8.2f} "
+                      f"{'-':>12s} {'-':>11s} {res['fluid_fz'] / res['weight']:9.4f} {res['contact_fz']:8.2f} "
                       f"{res['submerged_weight']:7.2f} {100 * res['contact_vs_submerged_weight']:6.1f}% "
                       f"{res['wall_s']:7.0f}")
 

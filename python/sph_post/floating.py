@@ -110,6 +110,28 @@ def surface_level(points, centre_xy, exclude_radius: float, dx: float, volumes=N
     return {"level": float(top[keep].mean()), "std": float(top[keep].std()), "columns": int(keep.sum())}
 
 
+def pressure_level(points, pressure, centre_xy, exclude_radius: float, surface_level: float,
+                   surface_rows: float, rho_w: float = 1000.0, g: float = 9.81) -> dict:
+    """Where the fluid's own pressure field puts the free surface: a straight line
+    p = -k (z - z0) fitted to the particles farther than ``exclude_radius`` from the body's
+    axis and more than ``surface_rows`` below ``surface_level`` (the surface rows carry the
+    kernel truncation's excess pressure; docs/bodies.md), extrapolated to p = 0.
+
+    Returns {"level": z0, "gradient": k / (rho_w g), "particles": n}. On the sphere case at
+    d = 4 dx it lies 0.2-0.4 dx above ``surface_level`` (the particles' surface), and the
+    floating spheres' drafts against it are within 1-2.3 % of Archimedes."""
+    p = np.asarray(points, float)
+    q = np.asarray(pressure, float)
+    far = np.hypot(p[:, 0] - centre_xy[0], p[:, 1] - centre_xy[1]) > exclude_radius
+    keep = far & (p[:, 2] < surface_level - surface_rows)
+    if keep.sum() < 3:
+        raise ValueError("fewer than 3 fluid particles below the surface rows outside the exclusion radius")
+    slope, intercept = np.polyfit(p[keep, 2], q[keep], 1)
+    if not slope < 0.0:
+        raise ValueError(f"pressure does not grow with depth (slope {slope:g} Pa/m)")
+    return {"level": float(-intercept / slope), "gradient": float(-slope / (rho_w * g)), "particles": int(keep.sum())}
+
+
 def window(t, t_from: float):
     """Mask of the samples with t >= t_from."""
     return np.asarray(t, float) >= t_from
@@ -220,7 +242,7 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
     t = sph["t"]
     m = window(t, t_from)
     R = exclude_radius if exclude_radius is not None else r + 1.5 * dx
-    levels, forces, bands_per_frame = [], [], []
+    levels, plevels, forces, bands_per_frame = [], [], [], []
     for tf, f in read_pvd(str(out_dir) + "/fluid.pvd"):
         if tf < t_from - 1e-9:
             continue
@@ -228,6 +250,8 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
         v = read_vtk(f)
         levels.append(surface_level(v["points"], (cx, cy), R, dx, volumes=v["point_data"]["volume"],
                                     bounds=(0.0, tank, 0.0, tank))["level"])
+        plevels.append(pressure_level(v["points"], v["point_data"]["pressure"], (cx, cy), r + 2.0 * dx,
+                                      levels[-1], 2.0 * dx, rho_w, g)["level"])
     if not levels:
         raise ValueError(f"{out_dir}: no fluid frame after t = {t_from}")
     level = float(np.mean(levels))
@@ -252,6 +276,7 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
         "rho_s": rho_s, "density_ratio": s, "dx": dx, "t_from": t_from, "t_end": float(t[-1]),
         "z": zs,
         "level": level, "level_std": float(np.std(levels)), "frames": len(levels),
+        "level_pressure": float(np.mean(plevels)),
         "level_expected": expected_level(still_depth, tank * tank, r, s, removed_volume=removed * dx ** 3),
         "particles_removed": removed,
         "fluid_fz": float(np.mean(forces)), "fluid_fz_std": float(np.std(forces)),
@@ -268,6 +293,7 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
     if s < 1.0:
         out["draft"] = draft_error(level, zs["mean"], r, s)
         out["draft_vs_expected_level"] = draft_error(out["level_expected"], zs["mean"], r, s)
+        out["draft_vs_pressure_level"] = draft_error(out["level_pressure"], zs["mean"], r, s)
         out["z_equilibrium"] = equilibrium_centre(level, r, s)
     else:
         out["z_equilibrium"] = r

@@ -15,9 +15,13 @@ spheres have settled by 0.8 s, the heavy one lands at 1.5 s.
 Targets (issue 4): floating spheres settle at the Archimedes draft within 2 % (the cap
 below the free surface, measured far from the sphere, displaces the sphere's mass); the
 sinking one rests on the mesh bottom with the contact force (rho_s - rho_w) g V within
-2 %. At d = 4 dx both are missed (strict xfails below, with the measured numbers): the
-fluid keeps a gap from moving bodies (docs/bodies.md; the scene's wall gap closure narrows
-it: drafts -10.0 / -15.1 % at 4 dx (2026-12-18, seventh session; -13.0 / -15.1 % earlier that day, -8.8 / -6.3 % before the dry body elements), -21 / -13 %
+2 %. At d = 4 dx both are missed (strict xfails below, with the measured numbers). Where
+the drafts' error sits (2026-12-24): the surface rows carry more than their hydrostatic
+pressure, so the fluid's pressure field extrapolates to zero 0.18 / 0.42 dx above the
+particles' surface, and against that level the spheres sit within 1.5 / 2.6 % of their
+Archimedes draft (tested below; docs/bodies.md, "the free surface's excess pressure").
+Earlier readings, with the fluid's gap from moving bodies (docs/bodies.md; the scene's
+wall gap closure narrows it: drafts -10.0 / -15.1 % at 4 dx (2026-12-18, seventh session; -13.0 / -15.1 % earlier that day, -8.8 / -6.3 % before the dry body elements), -21 / -13 %
 before the mirror images at the tank's edges, -35 / -23 % without the closure; -8.4 / -1.7 % at 6 dx, not re-run), so the
 spheres float high, and no fluid stays under the resting sphere near its contact point: the film
 pressure (sph_ale/film_pressure.hpp) puts the pressure of the fluid around it there, which
@@ -137,6 +141,21 @@ def test_resting_sphere_force_balance(runs):
     instants, so 2 % is about 4.5 standard errors. Measured: -0.2 %."""
     r = runs[2000]
     assert r["contact_fz"] + r["fluid_fz"] == pytest.approx(r["weight"], rel=0.02)
+
+
+@pytest.mark.parametrize("rho", [500, 920])
+def test_floating_sphere_sits_at_archimedes_in_the_fluids_own_pressure_field(runs, rho):
+    """Where the drafts' error sits (docs/bodies.md, "the free surface's excess pressure"):
+    the surface rows carry more than their hydrostatic pressure (the kernel truncation), so
+    the fluid's pressure field extrapolates to zero 0.2-0.4 dx above the particles' surface
+    (floating.pressure_level: a hydrostatic fit outside r + 2 dx and below the top two
+    rows). Against that level the spheres sit at their Archimedes draft within 3 % (measured
+    -1.5 / -2.6 % for 500 / 920, against -10.0 / -15.1 % from the particles' surface): the
+    body's equilibrium in the fluid's pressure is right, the free surface is not."""
+    r = runs[rho]
+    assert r["level_pressure"] > r["level"]
+    d = r["draft_vs_pressure_level"]
+    assert d["draft"] == pytest.approx(d["archimedes"], rel=0.03)
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(

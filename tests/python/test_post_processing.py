@@ -9,7 +9,7 @@ import zlib
 import numpy as np
 import pytest
 
-from sph_post import dambreak, outputs, reference, runner, wedge
+from sph_post import dambreak, floating, outputs, reference, runner, wedge
 
 REF_FILES = [
     "dambreak_koshizuka_oka1996.csv",
@@ -280,3 +280,22 @@ def test_wall_pressure_bins_and_comparison():
     assert sorted(refs) == ["P1", "P2", "P3", "P4"]
     assert [refs[k]["y_over_H"] for k in sorted(refs)] == pytest.approx([0.01, 0.05, 0.10, 0.2667])
     assert all(np.all(np.diff(r["t_nd"]) >= 0) for r in refs.values())
+
+
+def test_pressure_level_extrapolates_the_hydrostatic_field():
+    """floating.pressure_level: on a lattice with p = rho g (0.31 - z) below a surface read
+    at 0.30 m (the surface rows carry extra pressure, 150 Pa here, and a body near the axis
+    another field), the fit outside the body and below the surface rows returns 0.31 m."""
+    dx = 0.05
+    g = np.arange(dx / 2, 0.5, dx)
+    x, y, z = (a.ravel() for a in np.meshgrid(g, g, np.arange(dx / 2, 0.3, dx), indexing="ij"))
+    pts = np.c_[x, y, z]
+    p = 1000.0 * 9.81 * (0.31 - z)
+    p[z > 0.3 - 2 * dx] += 150.0
+    near = np.hypot(x - 0.25, y - 0.25) < 0.15
+    p[near] *= 1.3
+    res = floating.pressure_level(pts, p, (0.25, 0.25), 0.2, 0.30, 2 * dx)
+    assert res["level"] == pytest.approx(0.31, abs=1e-9)
+    assert res["gradient"] == pytest.approx(1.0, rel=1e-9)
+    with pytest.raises(ValueError, match="fewer than 3"):
+        floating.pressure_level(pts, p, (0.25, 0.25), 1.0, 0.30, 2 * dx)
