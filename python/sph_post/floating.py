@@ -110,20 +110,21 @@ def surface_level(points, centre_xy, exclude_radius: float, dx: float, volumes=N
     return {"level": float(top[keep].mean()), "std": float(top[keep].std()), "columns": int(keep.sum())}
 
 
-def pressure_level(points, pressure, centre_xy, exclude_radius: float, surface_level: float,
+def pressure_level(points, pressure, centre_xy, exclude_radius: float, level: float,
                    surface_rows: float, rho_w: float = 1000.0, g: float = 9.81) -> dict:
     """Where the fluid's own pressure field puts the free surface: a straight line
     p = -k (z - z0) fitted to the particles farther than ``exclude_radius`` from the body's
-    axis and more than ``surface_rows`` below ``surface_level`` (the surface rows carry the
+    axis and more than ``surface_rows`` below ``level``, the particles' surface from
+    ``surface_level`` (the surface rows carry the
     kernel truncation's excess pressure; docs/bodies.md), extrapolated to p = 0.
 
     Returns {"level": z0, "gradient": k / (rho_w g), "particles": n}. On the sphere case at
-    d = 4 dx it lies 0.2-0.4 dx above ``surface_level`` (the particles' surface), and the
-    floating spheres' drafts against it are within 1-2.3 % of Archimedes."""
+    d = 4 dx it lies 0.18-0.42 dx above ``level``, and the floating spheres' drafts against
+    it are -1.5 / -2.6 % off Archimedes (500 / 920 kg/m^3)."""
     p = np.asarray(points, float)
     q = np.asarray(pressure, float)
     far = np.hypot(p[:, 0] - centre_xy[0], p[:, 1] - centre_xy[1]) > exclude_radius
-    keep = far & (p[:, 2] < surface_level - surface_rows)
+    keep = far & (p[:, 2] < level - surface_rows)
     if keep.sum() < 3:
         raise ValueError("fewer than 3 fluid particles below the surface rows outside the exclusion radius")
     slope, intercept = np.polyfit(p[keep, 2], q[keep], 1)
@@ -220,8 +221,10 @@ def analyse_run(out_dir, rho_s: float, r: float, still_depth: float, tank: float
                 exclude_radius, default r + 1.5 dx, from the centre), mean over the fluid
                 frames of the window; level_std the spread of the frame means;
                 level_expected = expected_level(), less the particles removed inside the
-                sphere at the start (summary.json, dx^3 each)
-    draft       draft_error() against the measured level, and draft_vs_expected_level
+                sphere at the start (summary.json, dx^3 each); level_pressure the
+                pressure_level() of each frame (outside r + 2 dx, below the top 2 dx), mean
+    draft       draft_error() against the measured level, and draft_vs_expected_level,
+                draft_vs_pressure_level
     fluid_fz    vertical fluid force on the sphere: mean (and std) over the window's frames
                 of the sum of its surface-element forces (walls_*.vtp)
     pressure_bands  pressure_bands() against the measured level, mean over those frames

@@ -400,15 +400,6 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
   return dt;
 }
 
-// Safeguard against particles tunnelling through a wall in violent impacts (the partial
-// Riemann flux repels a particle only while it is within 2h of the elements, and a
-// particle that crossed the wall loses its neighbours). A particle found behind an
-// element, within its footprint and within 2h of its plane, is mirrored back across the
-// plane and its normal velocity relative to the wall is reversed (elastic reflection).
-// Counted in summary.json (metrics.wall_penetrations, wall_penetration_max_depth_m). On
-// the Buchner dam break (dx = 0.02 m) there are 60, most of them the front-tip particle
-// grazing the bed at ~1e-6 m, the deepest 3.6e-4 m (0.02 dx); without the safeguard a
-// particle leaked out of the tank at t = 1.5 s.
 // r = x - x_b, d = r . n_b: x lies over element b's footprint (within half its size of the
 // centre across the normal; half its diagonal in 3D)
 bool Solver::within_footprint(std::size_t b, const Vec3& r, double d) const {
@@ -418,6 +409,15 @@ bool Solver::within_footprint(std::size_t b, const Vec3& r, double d) const {
   return (r - d * E.n[b]).norm() <= half * size;
 }
 
+// Safeguard against particles tunnelling through a wall in violent impacts (the partial
+// Riemann flux repels a particle only while it is within 2h of the elements, and a
+// particle that crossed the wall loses its neighbours). A particle found behind an
+// element, within its footprint and within 2h of its plane, is mirrored back across the
+// plane and its normal velocity relative to the wall is reversed (elastic reflection).
+// Counted in summary.json (metrics.wall_penetrations, wall_penetration_max_depth_m). On
+// the Buchner dam break (dx = 0.02 m) there are 60, most of them the front-tip particle
+// grazing the bed at ~1e-6 m, the deepest 3.6e-4 m (0.02 dx); without the safeguard a
+// particle leaked out of the tank at t = 1.5 s.
 std::size_t Solver::enforce_impermeability() {
   Particles& P = particles_;
   const SurfaceElements& E = elements_;
