@@ -19,5 +19,12 @@ add_test(NAME shared_element_sums_np3
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 ${MPIEXEC_PREFLAGS}
                  $<TARGET_FILE:sph_mpi_unit_tests> ${MPIEXEC_POSTFLAGS})
 # as root (CI containers) and on machines with fewer cores than ranks
-set_tests_properties(shared_element_sums_np3 PROPERTIES
-                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+set(SPH_MPI_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+if(SPH_SANITIZE)
+  # Open MPI 4.1 leaves its own allocations (MCA components, ompi_op_base_op_select) at
+  # MPI_Finalize; LeakSanitizer reports them, mostly from unloaded components it cannot
+  # name, so no suppression file can match them. The address and undefined-behaviour
+  # checks stay on for this test; the leak check is on for every other one.
+  list(APPEND SPH_MPI_TEST_ENV "ASAN_OPTIONS=detect_leaks=0")
+endif()
+set_tests_properties(shared_element_sums_np3 PROPERTIES ENVIRONMENT "${SPH_MPI_TEST_ENV}")
