@@ -5,7 +5,10 @@ default since 2026-12-17): mean -1.8 %, single rows up to 2.5 % off, lateral for
 3.2 % of it (the Fibonacci surface of the sphere is not symmetric); without the key mean
 +0.14 %, rows up to 5.6 % (acoustic ringing of the start-up): there the tank's own
 contact-line error (the level sags at the walls) compensated the sphere's near-field error.
-Asserted: every row within 8 %; the mean within 1 % is a strict xfail."""
+Asserted: every row within 8 %; the mean within 1 % is a strict xfail. Run for 2 s the load
+drifts to 0.955-0.97 of the buoyancy: near-wall particles slide down along the sphere and
+the wall's impulsive pressure rho c (u_w - u).n of that slow circulation loads its top and
+unloads its bottom (docs/bodies.md, "What a fixed body's load drifts with")."""
 import math
 
 import numpy as np
