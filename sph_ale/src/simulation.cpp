@@ -137,10 +137,16 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       if (writer) {
         write_particles_vtu(dir + "/" + fluid_pvd.next_frame(solver.time()), all);
         fluid_pvd.finish_frame();
-        write_elements_vtp(dir + "/" + walls_pvd.next_frame(solver.time()), solver.elements());
+        // the mean loads since the last frame (the loads themselves in the first frame)
+        const double span = solver.element_impulse_time();
+        std::vector<Vec3> mean = solver.elements().force;
+        if (span > 0.0 && solver.element_impulse().size() == mean.size())
+          for (std::size_t b = 0; b < mean.size(); ++b) mean[b] = solver.element_impulse()[b] / span;
+        write_elements_vtp(dir + "/" + walls_pvd.next_frame(solver.time()), solver.elements(), &mean);
         walls_pvd.finish_frame();
       }
     }
+    solver.reset_element_impulse();
     if (ext) ext->write_frame(solver, dir, vtk && cfg.write_vtk);
   };
   auto sample_probes = [&]() {

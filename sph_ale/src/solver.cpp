@@ -285,6 +285,17 @@ void Solver::build_neighbours() {
   compute_wall_factors();
 }
 
+void Solver::add_element_impulse(double weighted_dt) {
+  const std::size_t n = elements_.size();
+  if (element_impulse_.size() != n) reset_element_impulse();
+  for (std::size_t b = 0; b < n; ++b) element_impulse_[b] += weighted_dt * elements_.force[b];
+}
+
+void Solver::reset_element_impulse() {
+  element_impulse_.assign(elements_.size(), Vec3::Zero());
+  element_impulse_time_ = 0.0;
+}
+
 void Solver::element_clearance(std::vector<double>& clearance) const {
   const Particles& P = particles_;
   const SurfaceElements& E = elements_;
@@ -371,12 +382,14 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
       evaluate(motion);
       if (dt <= 0.0) dt = stable_dt();
       dt = std::min(dt, max_dt);
+      add_element_impulse(dt / 6.0);
     } else {
       // prescribed wall velocities translate the elements through the stage (an inflow's
       // velocity is the fluid's: its elements stay in place)
       for (std::size_t b = 0; b < elements_.size(); ++b)
         if (!elements_.open(b)) elements_.x[b] = element_x0_[b] + c.c_time * dt * elements_.u[b];
       rhs(t_stage, static_cast<int>(s), motion);
+      add_element_impulse(s == 1 ? dt / 6.0 : 2.0 * dt / 3.0);  // SSP-RK3: (L0 + L1 + 4 L2) / 6
     }
     const double a0 = c.a0, a1 = c.a1;
 #pragma omp parallel for schedule(static) if (parallel_)
@@ -396,6 +409,7 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
   remove_trapped_particles();  // uses the element grid enforce_impermeability built
   apply_open_boundaries();  // after enforce_impermeability, which rebuilds the element grid
   time_ += dt;
+  element_impulse_time_ += dt;
   ++steps_;
   return dt;
 }

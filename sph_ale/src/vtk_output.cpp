@@ -80,7 +80,7 @@ void write_particles_vtu(const std::string& path, const Particles& P) {
   finish(writer, path);
 }
 
-void write_elements_vtp(const std::string& path, const SurfaceElements& E) {
+void write_elements_vtp(const std::string& path, const SurfaceElements& E, const std::vector<Vec3>* mean_force) {
   const std::size_t n = E.size();
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
@@ -115,6 +115,18 @@ void write_elements_vtp(const std::string& path, const SurfaceElements& E) {
                           static_cast<vtkDataArray*>(pressure_shepard),
                           static_cast<vtkDataArray*>(area), static_cast<vtkDataArray*>(owner)})
     poly->GetPointData()->AddArray(a);
+  if (mean_force && mean_force->size() == n) {
+    auto force_mean = vector_array("force_mean", n);
+    auto pressure_mean = scalar_array("pressure_mean", n);
+    for (std::size_t b = 0; b < n; ++b) {
+      const auto id = static_cast<vtkIdType>(b);
+      const Vec3& f = (*mean_force)[b];
+      force_mean->SetTuple(id, f.data());
+      pressure_mean->SetValue(id, E.area[b] > 0.0 ? -f.dot(E.n[b]) / E.area[b] : 0.0);
+    }
+    poly->GetPointData()->AddArray(force_mean);
+    poly->GetPointData()->AddArray(pressure_mean);
+  }
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputData(poly);
   finish(writer, path);

@@ -121,6 +121,8 @@ struct ClosedBoxRun {
   Vec3 momentum_change;
   Vec3 wall_impulse;
   double mass;
+  Vec3 solver_impulse;  // Solver::element_impulse() summed over the elements
+  double impulse_time, elapsed;
 };
 
 // A perturbed fluid block in a closed box, 40 steps, with the RK3-weighted wall impulse.
@@ -138,7 +140,10 @@ ClosedBoxRun run_closed_box(int dim, bool wall_renormalisation) {
   const FluidTotals t0 = s.totals();
   for (int k = 0; k < 40; ++k) s.step(0.0, 1e300, &rec);
   const FluidTotals t1 = s.totals();
-  return {std::abs(t1.mass - t0.mass) / t0.mass, t1.momentum - t0.momentum, rec.impulse, t0.mass};
+  Vec3 solver_impulse = Vec3::Zero();
+  for (const Vec3& j : s.element_impulse()) solver_impulse += j;
+  return {std::abs(t1.mass - t0.mass) / t0.mass, t1.momentum - t0.momentum, rec.impulse, t0.mass,
+          solver_impulse, s.element_impulse_time(), s.time()};
 }
 
 TEST(ClosedBoxConservation, FluidMomentumChangeEqualsWallImpulse) {
@@ -149,6 +154,9 @@ TEST(ClosedBoxConservation, FluidMomentumChangeEqualsWallImpulse) {
     EXPECT_GT(r.momentum_change.norm(), 1e-3 * r.mass);
     // ...and is balanced exactly by the impulse on the walls (action = reaction)
     EXPECT_LT((r.momentum_change + r.wall_impulse).norm() / r.mass, 1e-12) << "dim " << dim;
+    // the solver's own per-element impulse (the mean loads of the output frames) is the same
+    EXPECT_LT((r.solver_impulse - r.wall_impulse).norm() / r.mass, 1e-13) << "dim " << dim;
+    EXPECT_DOUBLE_EQ(r.impulse_time, r.elapsed);
   }
 }
 

@@ -153,6 +153,15 @@ class Solver {
   // the values are this rank's.
   void element_clearance(std::vector<double>& clearance) const;
   double max_speed_seen() const { return max_speed_seen_; }
+  // The impulse each surface element received since reset_element_impulse(), its loads of
+  // the three Runge-Kutta stages weighted as the state is, dt (F_0 + F_1 + 4 F_2) / 6, and
+  // the time that covers: impulse / time is the element's mean load over that span, free
+  // of the acoustic ringing a single frame samples (without the wall renormalisation the
+  // impulses on all elements balance the fluid's momentum change to round-off). Restarts
+  // from zero if the number of elements changes.
+  const std::vector<Vec3>& element_impulse() const { return element_impulse_; }
+  double element_impulse_time() const { return element_impulse_time_; }
+  void reset_element_impulse();
   std::size_t wall_penetrations() const { return penetrations_; }
   // With numerics.constant_mass: particles removed where two solids closed on them
   // (remove_trapped_particles), and their mass (this rank's).
@@ -282,6 +291,9 @@ class Solver {
   double time_ = 0.0;
   std::size_t steps_ = 0;
   std::size_t penetrations_ = 0;
+  std::vector<Vec3> element_impulse_;
+  double element_impulse_time_ = 0.0;
+  void add_element_impulse(double weighted_dt);
   std::size_t trapped_removed_ = 0;
   double trapped_mass_ = 0.0;
   std::vector<char> trapped_;

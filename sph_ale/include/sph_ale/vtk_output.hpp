@@ -11,7 +11,11 @@
 namespace sph_ale {
 
 void write_particles_vtu(const std::string& path, const Particles& particles);
-void write_elements_vtp(const std::string& path, const SurfaceElements& elements);
+// With mean_force (one per element: the mean load since the last frame,
+// Solver::element_impulse() / element_impulse_time()), the frame also holds force_mean and
+// pressure_mean = -force_mean . n / area (the mean normal load per unit area).
+void write_elements_vtp(const std::string& path, const SurfaceElements& elements,
+                        const std::vector<Vec3>* mean_force = nullptr);
 
 class PvdSeries {
  public:
