@@ -4,7 +4,7 @@ DIR/summary.json  run summary: dimension, dx, particles, steps, simulated_time_s
                   particle_steps_per_s, scene, metrics{...}
 DIR/fluid.csv     t,step,dt,kinetic_energy,mass,momentum_x,momentum_y,momentum_z,front_x,
                   max_speed (one row per output interval)
-DIR/walls.csv     t,<wall>_fx,<wall>_fy,<wall>_fz,...
+DIR/walls.csv     t,<wall>_fx,<wall>_fy,<wall>_fz,...,<wall>_fx_mean,... (mean since the last row)
 DIR/probes.csv    t,<probe>,... (Pa)
 DIR/fluid.pvd     -> fluid_NNNNN.vtu (particles);  DIR/walls.pvd -> walls_NNNNN.vtp
 """
@@ -35,7 +35,8 @@ def read_fluid_csv(out_dir: str | Path) -> dict[str, np.ndarray]:
 
 
 def read_walls_csv(out_dir: str | Path) -> dict[str, np.ndarray]:
-    """``out_dir/walls.csv``: t and <wall>_fx/_fy/_fz per wall (N, or N/m in 2D)."""
+    """``out_dir/walls.csv``: t and <wall>_fx/_fy/_fz per wall (N, or N/m in 2D) at each
+    frame, and <wall>_fx_mean/... the mean force since the previous frame."""
     return read_csv(Path(out_dir) / "walls.csv")
 
 

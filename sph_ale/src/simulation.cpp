@@ -100,6 +100,9 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   std::vector<std::string> wall_cols = {"t"};
   for (const auto& name : solver.elements().owner_names)
     for (const char* c : {"_fx", "_fy", "_fz"}) wall_cols.push_back(name + c);
+  // the mean force since the previous row (Solver::element_impulse over its span)
+  for (const auto& name : solver.elements().owner_names)
+    for (const char* c : {"_fx_mean", "_fy_mean", "_fz_mean"}) wall_cols.push_back(name + c);
   CsvSeries walls_csv(dir + "/walls.csv", wall_cols, writer);
   std::vector<std::string> probe_cols = {"t"};
   for (const auto& p : cfg.probes) probe_cols.push_back(p.name);
@@ -122,8 +125,18 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
     fluid_csv.row({solver.time(), double(solver.steps()), last_dt, tot.kinetic_energy, tot.mass,
                    tot.momentum.x(), tot.momentum.y(), tot.momentum.z(), tot.max_position.x(),
                    tot.max_speed});
+    // the mean loads since the last frame (the loads themselves in the first frame)
+    const SurfaceElements& E = solver.elements();
+    const double span = solver.element_impulse_time();
+    std::vector<Vec3> mean = E.force;
+    if (span > 0.0 && solver.element_impulse().size() == mean.size())
+      for (std::size_t b = 0; b < mean.size(); ++b) mean[b] = solver.element_impulse()[b] / span;
     std::vector<double> wr = {solver.time()};
-    for (const Vec3& f : solver.elements().owner_forces())
+    for (const Vec3& f : E.owner_forces())
+      for (int d = 0; d < 3; ++d) wr.push_back(f[d]);
+    std::vector<Vec3> owner_mean(E.owner_names.size(), Vec3::Zero());
+    for (std::size_t b = 0; b < mean.size(); ++b) owner_mean[E.owner[b]] += mean[b];
+    for (const Vec3& f : owner_mean)
       for (int d = 0; d < 3; ++d) wr.push_back(f[d]);
     walls_csv.row(wr);
     std::vector<double> orow = {solver.time(), double(global_particles())};
@@ -137,11 +150,6 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       if (writer) {
         write_particles_vtu(dir + "/" + fluid_pvd.next_frame(solver.time()), all);
         fluid_pvd.finish_frame();
-        // the mean loads since the last frame (the loads themselves in the first frame)
-        const double span = solver.element_impulse_time();
-        std::vector<Vec3> mean = solver.elements().force;
-        if (span > 0.0 && solver.element_impulse().size() == mean.size())
-          for (std::size_t b = 0; b < mean.size(); ++b) mean[b] = solver.element_impulse()[b] / span;
         write_elements_vtp(dir + "/" + walls_pvd.next_frame(solver.time()), solver.elements(), &mean);
         walls_pvd.finish_frame();
       }

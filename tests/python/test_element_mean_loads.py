@@ -54,6 +54,18 @@ def tank_runs(run_scene, repo_root, tmp_path_factory):
     return runs
 
 
+def test_walls_csv_holds_the_mean_force_of_each_wall(tank_runs):
+    out = tank_runs[True]
+    walls = read_csv(out / "walls.csv")
+    frames = read_pvd(out / "walls.pvd")
+    assert len(walls["t"]) == len(frames)
+    for k, (t, path) in enumerate(frames):
+        w = read_vtk(path)
+        assert walls["t"][k] == pytest.approx(t, abs=1e-9)
+        total = w["point_data"]["force_mean"][:, 1].sum()
+        assert walls["sides_fy_mean"][k] + walls["bottom_fy_mean"][k] == pytest.approx(total, rel=1e-8)
+
+
 def test_first_frame_mean_is_the_instantaneous_load(tank_runs):
     w = read_vtk(read_pvd(tank_runs[True] / "walls.pvd")[0][1])
     assert np.array_equal(w["point_data"]["force_mean"], w["point_data"]["force"])
