@@ -134,9 +134,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
     std::vector<double> wr = {solver.time()};
     for (const Vec3& f : E.owner_forces())
       for (int d = 0; d < 3; ++d) wr.push_back(f[d]);
-    std::vector<Vec3> owner_mean(E.owner_names.size(), Vec3::Zero());
-    for (std::size_t b = 0; b < mean.size(); ++b) owner_mean[E.owner[b]] += mean[b];
-    for (const Vec3& f : owner_mean)
+    for (const Vec3& f : E.sum_by_owner(mean))
       for (int d = 0; d < 3; ++d) wr.push_back(f[d]);
     walls_csv.row(wr);
     std::vector<double> orow = {solver.time(), double(global_particles())};

@@ -374,6 +374,8 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
   const std::size_t n = P.size();
   P.x0 = P.x; P.w0 = P.w; P.m0 = P.m; P.mom0 = P.mom;
   element_x0_ = elements_.x;
+  element_impulse0_ = element_impulse_;  // a discarded step (blow-up) leaves no impulse
+  element_impulse_time0_ = element_impulse_time_;
 
   for (std::size_t s = 0; s < kSSPRK3.size(); ++s) {
     const RK3Stage& c = kSSPRK3[s];
@@ -382,14 +384,14 @@ double Solver::step(double dt, double max_dt, BoundaryMotion* motion) {
       evaluate(motion);
       if (dt <= 0.0) dt = stable_dt();
       dt = std::min(dt, max_dt);
-      add_element_impulse(dt / 6.0);
+      add_element_impulse(rk3_rate_weight(0) * dt);
     } else {
       // prescribed wall velocities translate the elements through the stage (an inflow's
       // velocity is the fluid's: its elements stay in place)
       for (std::size_t b = 0; b < elements_.size(); ++b)
         if (!elements_.open(b)) elements_.x[b] = element_x0_[b] + c.c_time * dt * elements_.u[b];
       rhs(t_stage, static_cast<int>(s), motion);
-      add_element_impulse(s == 1 ? dt / 6.0 : 2.0 * dt / 3.0);  // SSP-RK3: (L0 + L1 + 4 L2) / 6
+      add_element_impulse(rk3_rate_weight(s) * dt);  // SSP-RK3: dt (L0 + L1 + 4 L2) / 6
     }
     const double a0 = c.a0, a1 = c.a1;
 #pragma omp parallel for schedule(static) if (parallel_)
@@ -567,6 +569,8 @@ void Solver::restore_step_start(BoundaryMotion* motion) {
   Particles& P = particles_;
   P.x = P.x0; P.w = P.w0; P.m = P.m0; P.mom = P.mom0;
   elements_.x = element_x0_;
+  element_impulse_ = element_impulse0_;
+  element_impulse_time_ = element_impulse_time0_;
   if (motion) motion->restore_step_start(elements_);
 }
 

@@ -42,8 +42,7 @@ class ImpulseRecorder : public BoundaryMotion {
   void set_stage(double, int, SurfaceElements&) override {}
   void stage_loads(double, int, const SurfaceElements& el) override { stage_force_ = el.owner_forces()[0]; }
   void advance_stage(int stage, double dt) override {
-    static constexpr double weight[3] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
-    impulse += dt * weight[stage] * stage_force_;
+    impulse += dt * sph_ale::rk3_rate_weight(static_cast<std::size_t>(stage)) * stage_force_;
   }
   void end_step(double, double, SurfaceElements&) override {}
   void restore_step_start(SurfaceElements&) override {}
@@ -158,6 +157,31 @@ TEST(ClosedBoxConservation, FluidMomentumChangeEqualsWallImpulse) {
     EXPECT_LT((r.solver_impulse - r.wall_impulse).norm() / r.mass, 1e-13) << "dim " << dim;
     EXPECT_DOUBLE_EQ(r.impulse_time, r.elapsed);
   }
+}
+
+// A step discarded after a blow-up (Solver::restore_step_start) takes its impulse back out
+// of the mean loads: the accumulator and its span are those of the step's start.
+TEST(ClosedBoxConservation, DiscardedStepLeavesNoElementImpulse) {
+  SimConfig c = base_config(2, 2);
+  WallSpec w;
+  w.name = "box";
+  w.min = Vec3::Zero();
+  w.max = Vec3(0.6, 0.6, 0.0);
+  c.walls.push_back(w);
+  Solver s(c);
+  perturb(s, 2);
+  for (int k = 0; k < 10; ++k) s.step(0.0, 1e300);
+  const std::vector<Vec3> before = s.element_impulse();
+  const double span = s.element_impulse_time();
+  s.step(0.0, 1e300);
+  double moved = 0.0;
+  for (std::size_t b = 0; b < before.size(); ++b) moved += (s.element_impulse()[b] - before[b]).norm();
+  ASSERT_GT(moved, 0.0);  // the step did load the walls
+  s.restore_step_start();
+  ASSERT_EQ(s.element_impulse().size(), before.size());
+  for (std::size_t b = 0; b < before.size(); ++b)
+    EXPECT_EQ(s.element_impulse()[b], before[b]) << "element " << b;
+  EXPECT_EQ(s.element_impulse_time(), span);
 }
 
 // With the wall renormalisation on (the default), the momentum given to particles beside

@@ -126,6 +126,8 @@ TEST(SSPRK3, CoefficientTable) {
   EXPECT_NEAR(b[0], 1.0 / 6.0, 1e-15);
   EXPECT_NEAR(b[1], 1.0 / 6.0, 1e-15);
   EXPECT_NEAR(b[2], 2.0 / 3.0, 1e-15);
+  // the per-stage weights the solver accumulates element impulses with are these b
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(sph_ale::rk3_rate_weight(k), b[k], 1e-16) << "stage " << k;
 }
 
 }  // namespace

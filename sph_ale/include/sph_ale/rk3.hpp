@@ -6,6 +6,7 @@
 // t0 + c_k dt. The solver and the rigid bodies share these coefficients.
 #pragma once
 #include <array>
+#include <cstddef>
 
 namespace sph_ale {
 
@@ -20,6 +21,15 @@ inline constexpr std::array<RK3Stage, 3> kSSPRK3 = {{
     {0.75, 0.25, 1.0},
     {1.0 / 3.0, 2.0 / 3.0, 0.5},
 }};
+
+// Weight of stage s's rate L_s in the completed step, U3 = U0 + dt sum_s b_s L_s (exact for
+// a constant rate): b_s = a1_s prod_{k > s} a1_k, i.e. 1/6, 1/6, 2/3. Impulses accumulated
+// over a step (the surface elements' loads) use these.
+constexpr double rk3_rate_weight(std::size_t s) {
+  double b = kSSPRK3[s].a1;
+  for (std::size_t k = s + 1; k < kSSPRK3.size(); ++k) b *= kSSPRK3[k].a1;
+  return b;
+}
 
 // Generic step for a state type that supports y + a*y and scalar*y (used by the ODE
 // order test and by small rigid-body systems). rhs(t, y) returns dy/dt.

@@ -158,7 +158,8 @@ class Solver {
   // the time that covers: impulse / time is the element's mean load over that span, free
   // of the acoustic ringing a single frame samples (without the wall renormalisation the
   // impulses on all elements balance the fluid's momentum change to round-off). Restarts
-  // from zero if the number of elements changes.
+  // from zero if the number of elements changes; restore_step_start() takes a discarded
+  // step's impulse back out.
   const std::vector<Vec3>& element_impulse() const { return element_impulse_; }
   double element_impulse_time() const { return element_impulse_time_; }
   void reset_element_impulse();
@@ -291,8 +292,8 @@ class Solver {
   double time_ = 0.0;
   std::size_t steps_ = 0;
   std::size_t penetrations_ = 0;
-  std::vector<Vec3> element_impulse_;
-  double element_impulse_time_ = 0.0;
+  std::vector<Vec3> element_impulse_, element_impulse0_;  // now; at the start of the step
+  double element_impulse_time_ = 0.0, element_impulse_time0_ = 0.0;
   void add_element_impulse(double weighted_dt);
   std::size_t trapped_removed_ = 0;
   double trapped_mass_ = 0.0;

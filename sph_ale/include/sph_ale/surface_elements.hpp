@@ -57,12 +57,14 @@ struct SurfaceElements {
   // an element of an open boundary (inflow or outflow): fixed in place whatever its velocity
   bool open(std::size_t b) const { return kind[b] != ElementKind::Wall; }
 
-  // Total load on each owner.
-  std::vector<Vec3> owner_forces() const {
+  // Sum of a per-element quantity (one entry per element) over each owner's elements.
+  std::vector<Vec3> sum_by_owner(const std::vector<Vec3>& per_element) const {
     std::vector<Vec3> f(owner_names.size(), Vec3::Zero());
-    for (std::size_t b = 0; b < size(); ++b) f[owner[b]] += force[b];
+    for (std::size_t b = 0; b < size(); ++b) f[owner[b]] += per_element[b];
     return f;
   }
+  // Total load on each owner.
+  std::vector<Vec3> owner_forces() const { return sum_by_owner(force); }
 };
 
 // Wetted fraction of an element from its kernel sum N_b = sum_j 2 w_j W~_bj (~1 on a flat
