@@ -73,9 +73,13 @@ void PrescribedMeshes::place(Mesh& m, double t, sph_ale::SurfaceElements& el) co
 }
 
 std::vector<Vec3> PrescribedMeshes::triangle_loads(std::size_t mesh, const sph_ale::SurfaceElements& el) const {
+  return triangle_sums(mesh, el.force);
+}
+
+std::vector<Vec3> PrescribedMeshes::triangle_sums(std::size_t mesh, const std::vector<Vec3>& per_element) const {
   const Mesh& m = meshes_.at(mesh);
   std::vector<Vec3> f(m.start.size(), Vec3::Zero());
-  for (std::size_t j = 0; j < m.elements.size(); ++j) f[m.elements[j].triangle] += el.force[m.first + j];
+  for (std::size_t j = 0; j < m.elements.size(); ++j) f[m.elements[j].triangle] += per_element.at(m.first + j);
   return f;
 }
 

@@ -276,7 +276,7 @@ void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
     mesh_csv_.emplace_back();
     if (comm->me == 0) {
       mesh_csv_.back().open(config_.out_dir + "/mesh_" + w.mesh_id + ".csv");
-      mesh_csv_.back() << "t,triangle,fx,fy,fz\n";
+      mesh_csv_.back() << "t,triangle,fx,fy,fz,fx_mean,fy_mean,fz_mean\n";
       mesh_csv_.back().precision(10);
     }
   }
@@ -592,11 +592,14 @@ void FixSphAle::post_force(int) {
 void FixSphAle::write_frame() {
   const std::string dir = config_.out_dir;
   const bool writer = comm->me == 0;
+  // each element's mean load since the previous frame (its current load in the first)
+  const std::vector<Vec3> mean = solver_->element_mean_loads();
   if (config_.write_vtk) {
     const sph_ale::Particles fluid = solver_->gathered_particles();
     const sph_ale::SurfaceElements& E = solver_->elements();
     const std::vector<char> owned = owned_elements();
     sph_ale::SurfaceElements mine;
+    std::vector<double> mine_mean;  // 3 per element of `mine`, gathered in the same order
     for (std::size_t e = 0; e < E.size(); ++e) {
       if (!owned[e]) continue;
       int label = E.owner[e];
@@ -606,29 +609,40 @@ void FixSphAle::write_frame() {
       mine.pressure.back() = E.pressure[e];
       mine.pressure_shepard.back() = E.pressure_shepard[e];
       mine.force.back() = E.force[e];
+      mine_mean.insert(mine_mean.end(), {mean[e].x(), mean[e].y(), mean[e].z()});
     }
     const sph_ale::SurfaceElements all = parallel() ? decomp_->gather(mine) : mine;
+    if (parallel()) mine_mean = sph_ale::gather_to_root(world, mine_mean);
     if (writer) {
+      std::vector<Vec3> all_mean(all.size());
+      for (std::size_t e = 0; e < all.size(); ++e)
+        all_mean[e] = Vec3(mine_mean[3 * e], mine_mean[3 * e + 1], mine_mean[3 * e + 2]);
       sph_ale::write_particles_vtu(dir + "/" + fluid_pvd_->next_frame(solver_->time()), fluid);
       fluid_pvd_->finish_frame();
-      sph_ale::write_elements_vtp(dir + "/" + walls_pvd_->next_frame(solver_->time()), all);
+      sph_ale::write_elements_vtp(dir + "/" + walls_pvd_->next_frame(solver_->time()), all, &all_mean);
       walls_pvd_->finish_frame();
     }
   }
   for (std::size_t k = 0; k < meshes_.size(); ++k) {
     const auto loads = meshes_.triangle_loads(k, solver_->elements());
+    const auto loads_mean = meshes_.triangle_sums(k, mean);
+    constexpr std::size_t kCols = 7;  // triangle id, load, mean load
     std::vector<double> rows;
     for (std::size_t j = 0; j < loads.size(); ++j)
       if (mesh_triangle_owned_[k][j])
-        rows.insert(rows.end(), {double(mesh_triangle_ids_[k][j]), loads[j].x(), loads[j].y(), loads[j].z()});
+        rows.insert(rows.end(), {double(mesh_triangle_ids_[k][j]), loads[j].x(), loads[j].y(), loads[j].z(),
+                                 loads_mean[j].x(), loads_mean[j].y(), loads_mean[j].z()});
     rows = sph_ale::gather_to_root(world, rows);
     if (!writer) continue;
-    sort_rows(rows, 4);
-    for (std::size_t r = 0; r < rows.size(); r += 4)
-      mesh_csv_[k] << solver_->time() << "," << static_cast<long long>(rows[r]) << "," << rows[r + 1] << ","
-                   << rows[r + 2] << "," << rows[r + 3] << "\n";
+    sort_rows(rows, kCols);
+    for (std::size_t r = 0; r < rows.size(); r += kCols) {
+      mesh_csv_[k] << solver_->time() << "," << static_cast<long long>(rows[r]);
+      for (std::size_t c = 1; c < kCols; ++c) mesh_csv_[k] << "," << rows[r + c];
+      mesh_csv_[k] << "\n";
+    }
     mesh_csv_[k].flush();
   }
+  solver_->reset_element_impulse();
   while (next_frame_time_ <= solver_->time() + 1e-12) next_frame_time_ += config_.output_interval;
 }
 

@@ -127,10 +127,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
                    tot.max_speed});
     // the mean loads since the last frame (the loads themselves in the first frame)
     const SurfaceElements& E = solver.elements();
-    const double span = solver.element_impulse_time();
-    std::vector<Vec3> mean = E.force;
-    if (span > 0.0 && solver.element_impulse().size() == mean.size())
-      for (std::size_t b = 0; b < mean.size(); ++b) mean[b] = solver.element_impulse()[b] / span;
+    const std::vector<Vec3> mean = solver.element_mean_loads();
     std::vector<double> wr = {solver.time()};
     for (const Vec3& f : E.owner_forces())
       for (int d = 0; d < 3; ++d) wr.push_back(f[d]);

@@ -291,6 +291,13 @@ void Solver::add_element_impulse(double weighted_dt) {
   for (std::size_t b = 0; b < n; ++b) element_impulse_[b] += weighted_dt * elements_.force[b];
 }
 
+std::vector<Vec3> Solver::element_mean_loads() const {
+  std::vector<Vec3> mean = elements_.force;
+  if (element_impulse_time_ > 0.0 && element_impulse_.size() == mean.size())
+    for (std::size_t b = 0; b < mean.size(); ++b) mean[b] = element_impulse_[b] / element_impulse_time_;
+  return mean;
+}
+
 void Solver::reset_element_impulse() {
   element_impulse_.assign(elements_.size(), Vec3::Zero());
   element_impulse_time_ = 0.0;

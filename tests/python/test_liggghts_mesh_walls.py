@@ -8,7 +8,11 @@ Checks, with their tolerances:
   crossed the column a few times) equals the water's weight within 5 % (measured 1.5 %;
   the plate is lifted at constant speed, so no inertial load; the static column at this
   coarse resolution reads +3.7 %, the kernel-sum error of P_b);
-- the per-triangle loads of OUT/mesh_plate.csv add up to the plate's total in summary.json.
+- the per-triangle loads of OUT/mesh_plate.csv add up to the plate's total in summary.json;
+- the mean loads between frames (fx_mean.. of mesh_plate.csv, Solver::element_mean_loads):
+  the first frame's equal its snapshot; over t > 0.1 s their average is the weight within
+  3 % (measured -0.9 %) and they scatter from frame to frame by less than 0.1 of it
+  (measured 0.047; the snapshots 0.26: single frames sample the column's acoustic ringing).
 (stock LIGGGHTS 3.8 segfaults in fix mesh/surface with -screen none: the screen goes to a file)
 """
 import json
@@ -52,3 +56,21 @@ def test_mean_plate_load_is_the_weight_and_triangles_add_up(piston):
     print(f"mean plate load {mean:.2f} N, weight {weight:.2f} N")
     assert mean == pytest.approx(weight, rel=0.05)
     assert total[-1] == pytest.approx(summary["metrics"]["walls"]["plate"]["force_N"][2], rel=1e-6)
+
+
+def test_mean_plate_loads_between_frames_are_steady(piston):
+    summary = json.loads((piston / "summary.json").read_text())
+    weight = summary["metrics"]["fluid_mass"] * 9.81
+    rows = np.genfromtxt(piston / "mesh_plate.csv", delimiter=",", names=True)
+    times = np.unique(rows["t"])
+    snap = np.array([rows["fz"][rows["t"] == t].sum() for t in times])
+    mean = np.array([rows["fz_mean"][rows["t"] == t].sum() for t in times])
+    first = rows["t"] == times[0]
+    assert np.allclose(rows["fz_mean"][first], rows["fz"][first], rtol=1e-12)
+    late = times > 0.1
+    print(f"mean loads: {-mean[late].mean() / weight:.4f} of the weight, scatter "
+          f"{mean[late].std() / weight:.3f}; snapshots {-snap[late].mean() / weight:.4f}, "
+          f"scatter {snap[late].std() / weight:.3f}")
+    assert -mean[late].mean() == pytest.approx(weight, rel=0.03)
+    assert mean[late].std() < 0.1 * weight
+    assert mean[late].std() < snap[late].std()

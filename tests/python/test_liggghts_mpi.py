@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sph_post import liggghts
+from sph_post import liggghts, outputs
 
 ROOT = Path(__file__).resolve().parents[2]
 FLOATING = ROOT / "examples" / "liggghts_floating_spheres"
@@ -133,7 +133,19 @@ def test_moving_mesh_two_ranks_match_one(liggghts_exe, tmp_path):
     scale = np.max(np.abs(a["fz"]))
     assert scale > 10.0  # the column's weight, 0.2^3 m^3 of water: 78.5 N on two triangles
     dev = np.max(np.abs(a["fz"] - b["fz"])) / scale
-    print(f"moving mesh: largest triangle load deviation np2 vs np1 {dev:.1e} of {scale:.1f} N")
+    dev_mean = np.max(np.abs(a["fz_mean"] - b["fz_mean"])) / scale
+    print(f"moving mesh: largest triangle load deviation np2 vs np1 {dev:.1e} of {scale:.1f} N, "
+          f"of the mean loads between frames {dev_mean:.1e}")
     assert dev < 1e-9
+    assert dev_mean < 1e-9
+    # the elements' mean loads in the last VTK frame, gathered from both ranks, sum to the
+    # same per wall (plate and sides) as on one rank
+    sums = {}
+    for ranks in (1, 2):
+        frame = outputs.read_pvd(tmp_path / f"np{ranks}" / "walls.pvd")[-1][1]
+        e = outputs.read_vtk(frame)
+        owner = e["point_data"]["owner"].astype(int)
+        sums[ranks] = np.array([e["point_data"]["force_mean"][owner == k].sum(axis=0) for k in (0, 1)])
+    np.testing.assert_allclose(sums[2], sums[1], rtol=1e-9, atol=1e-9 * scale)
     np.testing.assert_allclose(sb["metrics"]["walls"]["plate"]["force_N"], sa["metrics"]["walls"]["plate"]["force_N"],
                                rtol=1e-9, atol=1e-9 * scale)

@@ -41,6 +41,9 @@ class PrescribedMeshes : public sph_ale::BoundaryMotion {
                       sph_ale::SurfaceElements& elements);
   // Fluid load on each triangle of the mesh from the last evaluated stage, N.
   std::vector<sph_ale::Vec3> triangle_loads(std::size_t mesh, const sph_ale::SurfaceElements& elements) const;
+  // A per-element quantity of the whole element set (e.g. Solver::element_mean_loads())
+  // summed over each triangle of the mesh.
+  std::vector<sph_ale::Vec3> triangle_sums(std::size_t mesh, const std::vector<sph_ale::Vec3>& per_element) const;
 
   // sph_ale::BoundaryMotion
   void set_stage(double t, int stage, sph_ale::SurfaceElements& elements) override;

@@ -162,6 +162,9 @@ class Solver {
   // step's impulse back out.
   const std::vector<Vec3>& element_impulse() const { return element_impulse_; }
   double element_impulse_time() const { return element_impulse_time_; }
+  // impulse / time per element: the mean loads since reset_element_impulse(); the current
+  // loads where no time has passed since (or the elements changed) (output frames)
+  std::vector<Vec3> element_mean_loads() const;
   void reset_element_impulse();
   std::size_t wall_penetrations() const { return penetrations_; }
   // With numerics.constant_mass: particles removed where two solids closed on them
