@@ -45,12 +45,18 @@ def test_fluid_rises_with_the_moving_mesh(piston):
     assert (z1 - z0) == pytest.approx(VZ * t, rel=0.05)
 
 
-def test_mean_plate_load_is_the_weight_and_triangles_add_up(piston):
+def plate_loads(piston, *columns):
+    """(summary, the water's weight, mesh_plate.csv's rows, frame times, and per column the
+    plate's total per frame)."""
     summary = json.loads((piston / "summary.json").read_text())
-    weight = summary["metrics"]["fluid_mass"] * 9.81
     rows = np.genfromtxt(piston / "mesh_plate.csv", delimiter=",", names=True)
     times = np.unique(rows["t"])
-    total = np.array([rows["fz"][rows["t"] == t].sum() for t in times])
+    totals = [np.array([rows[c][rows["t"] == t].sum() for t in times]) for c in columns]
+    return summary, summary["metrics"]["fluid_mass"] * 9.81, rows, times, *totals
+
+
+def test_mean_plate_load_is_the_weight_and_triangles_add_up(piston):
+    summary, weight, rows, times, total = plate_loads(piston, "fz")
     assert set(rows["triangle"].astype(int)) == {0, 1}
     mean = -total[times > 0.1].mean()  # the load on the plate points down
     print(f"mean plate load {mean:.2f} N, weight {weight:.2f} N")
@@ -59,12 +65,7 @@ def test_mean_plate_load_is_the_weight_and_triangles_add_up(piston):
 
 
 def test_mean_plate_loads_between_frames_are_steady(piston):
-    summary = json.loads((piston / "summary.json").read_text())
-    weight = summary["metrics"]["fluid_mass"] * 9.81
-    rows = np.genfromtxt(piston / "mesh_plate.csv", delimiter=",", names=True)
-    times = np.unique(rows["t"])
-    snap = np.array([rows["fz"][rows["t"] == t].sum() for t in times])
-    mean = np.array([rows["fz_mean"][rows["t"] == t].sum() for t in times])
+    _, weight, rows, times, snap, mean = plate_loads(piston, "fz", "fz_mean")
     first = rows["t"] == times[0]
     assert np.allclose(rows["fz_mean"][first], rows["fz"][first], rtol=1e-12)
     late = times > 0.1
