@@ -125,7 +125,8 @@ struct ClosedBoxRun {
 };
 
 // A perturbed fluid block in a closed box, 40 steps, with the RK3-weighted wall impulse.
-ClosedBoxRun run_closed_box(int dim, bool wall_renormalisation) {
+// The perturbed fluid block of base_config in a closed box.
+SimConfig closed_box_config(int dim, bool wall_renormalisation) {
   SimConfig c = base_config(dim, 2);
   c.wall_renormalisation = wall_renormalisation;
   WallSpec w;
@@ -133,7 +134,11 @@ ClosedBoxRun run_closed_box(int dim, bool wall_renormalisation) {
   w.min = Vec3::Zero();
   w.max = dim == 2 ? Vec3(0.6, 0.6, 0.0) : Vec3(0.4, 0.4, 0.4);
   c.walls.push_back(w);
-  Solver s(c);
+  return c;
+}
+
+ClosedBoxRun run_closed_box(int dim, bool wall_renormalisation) {
+  Solver s(closed_box_config(dim, wall_renormalisation));
   perturb(s, dim);
   ImpulseRecorder rec;
   const FluidTotals t0 = s.totals();
@@ -162,13 +167,7 @@ TEST(ClosedBoxConservation, FluidMomentumChangeEqualsWallImpulse) {
 // A step discarded after a blow-up (Solver::restore_step_start) takes its impulse back out
 // of the mean loads: the accumulator and its span are those of the step's start.
 TEST(ClosedBoxConservation, DiscardedStepLeavesNoElementImpulse) {
-  SimConfig c = base_config(2, 2);
-  WallSpec w;
-  w.name = "box";
-  w.min = Vec3::Zero();
-  w.max = Vec3(0.6, 0.6, 0.0);
-  c.walls.push_back(w);
-  Solver s(c);
+  Solver s(closed_box_config(2, true));
   perturb(s, 2);
   for (int k = 0; k < 10; ++k) s.step(0.0, 1e300);
   const std::vector<Vec3> before = s.element_impulse();
