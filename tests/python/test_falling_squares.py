@@ -3,7 +3,7 @@
 settles flat on its film by 2.5 s), on the example's scene (a 0.1 m square released 5 cm
 above a 0.5 m x 0.5 m water column, tilted 10 deg, all three degrees of freedom free) with
 its particle shifting and constant masses switched off. test_falling_squares_example.py
-runs the example as it is at dx 0.01 m, where all three squares meet their targets.
+runs the example as it is at dx 0.01 m (the light and neutral squares meet their targets).
 
 Targets (issue 3): density 500 settles at the Archimedes draft within 2 % in its stable
 corner-down orientation (45 deg) within 3 deg; 1000 stays submerged and nearly at rest;
