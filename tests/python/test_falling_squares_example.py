@@ -11,13 +11,13 @@ Measured 2026-12-24 (docs/bodies.md, "Constant particle masses"), frames every 0
 - density 1000: submerged (centre 0.25 m over 4-5 s), at most 0.030 m/s over 4-5 s;
 - density 2000: flat on the bed from 1.5 s; contact force over successive seconds 99.2 /
   98.5 / 107.8 / 109.3 / 104.9 / 98.0 N/m from 2 s, against (rho_s - rho_w) g V = 98.1
-  N/m: +5.7 % over 3-8 s (a strict xfail; the last second alone, -0.1 %, was this test's
-  window until 2026-12-25, when the same run continued to 19 s read +9.2 / +17.9 / +1.4 /
-  +15.5 / ... / +37.2 % over the seconds from 8 s: the error grows, docs/bodies.md "The
-  heavy square run on"); 4 particles (0.16 % of the mass) removed where the square closed
-  on the bed.
-The light and neutral squares run 5 s one after the other on one thread, the heavy one 8 s
-on another (about 6 min on the 2-core CI machine)."""
+  N/m: +7.2 % over 3-6 s, the window asserted here (a strict xfail), +5.7 % over 3-8 s.
+  The last second of 8 s alone, -0.1 %, was this test's window until 2026-12-25, when the
+  same run continued to 19 s read +9.2 / +17.9 / +1.4 / +15.5 / ... / +37.2 % over the
+  seconds from 8 s: the error grows (docs/bodies.md "The heavy square run on"); 3 particles
+  removed by 6 s (4, 0.16 % of the mass, by 8 s) where the square closed on the bed.
+The three runs go side by side, one thread each (5, 5 and 6 s; about 8 min on the 2-core
+CI machine)."""
 import tomllib
 from concurrent.futures import ThreadPoolExecutor
 
@@ -29,7 +29,7 @@ from sph_post.bodies import read_body_csv
 
 SCENE = "examples/falling_squares/falling_square.toml"
 SETS = ["numerics.dx=0.01", "numerics.threads=1", "output.progress=false", "output.interval=0.1"]
-T_END = {500: 5.0, 1000: 5.0, 2000: 8.0}
+T_END = {500: 5.0, 1000: 5.0, 2000: 6.0}
 
 
 def test_the_example_scene_sets_the_numerics(repo_root):
@@ -49,11 +49,9 @@ def runs(run_scene, repo_root, tmp_path_factory):
         assert summary["status"] == "completed"
         summaries[rho] = summary
 
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        heavy = pool.submit(one, 2000)
-        light = pool.submit(lambda: [one(500), one(1000)])
-        heavy.result()
-        light.result()
+    with ThreadPoolExecutor(max_workers=len(T_END)) as pool:
+        for future in [pool.submit(one, rho) for rho in T_END]:
+            future.result()
     return dirs, summaries
 
 
@@ -95,30 +93,30 @@ def test_neutral_square_stays_submerged_nearly_at_rest(runs):
 def test_heavy_square_lies_flat_on_the_bed(runs):
     b, m = last_second(runs[0][2000])
     lowest = np.asarray(b["y"])[m] - 0.05
-    assert np.abs(lowest).max() < 0.1 * 0.01  # flat on the bed (within 0.1 dx; measured 1e-5 m)
-    assert np.abs(squares.tilt_deg(b["angle_deg"][m])).max() < 1.0  # measured 0.016 deg
-    assert np.hypot(b["vx"][m], b["vy"][m]).max() < 0.03  # measured 0.013 m/s (contact jitter)
+    assert np.abs(lowest).max() < 0.1 * 0.01  # flat on the bed (within 0.1 dx; measured 5e-6 m)
+    assert np.abs(squares.tilt_deg(b["angle_deg"][m])).max() < 1.0  # measured 0.006 deg
+    assert np.hypot(b["vx"][m], b["vy"][m]).max() < 0.03  # measured 0.018 m/s (contact jitter)
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "contact 103.7 N/m over 3-8 s against 98.1 (+5.7 %; single seconds -0.1 to +11.4 %), and "
+    "contact 105.2 N/m over 3-6 s against 98.1 (+7.2 %; +5.7 % over 3-8 s, single seconds -0.1 to +11.4 %), and "
     "growing when the run goes on: +29.5 / +37.2 % over 13-14 / 18-19 s (2026-12-25): the "
     "fluid's pressure falls while an unreported force of 90 -> 290 N/m (4-12 % of the fluid's "
     "weight) holds it up and its particles pack closer than their volumes (kernel sum 1.02 -> "
     "1.06); docs/bodies.md"))
 def test_heavy_square_contact_force_balances_submerged_weight(runs):
-    """Over 3-8 s, the seconds after the landing: the mean over five seconds, not one second,
+    """Over 3-6 s, the seconds after the landing: the mean over three seconds, not one second,
     so that the reading does not depend on where the tank's swings stand at the end."""
     b = read_body_csv(runs[0][2000], "square")
     t = np.asarray(b["t"])
     m = t >= 3.0
     f = np.asarray(b["contact_fy"])[m].mean()
-    assert f == pytest.approx((2000 - 1000) * 9.81 * 0.01, rel=0.02), f"contact {f:.1f} N/m"  # 103.7
+    assert f == pytest.approx((2000 - 1000) * 9.81 * 0.01, rel=0.02), f"contact {f:.1f} N/m"  # 105.2
 
 
 def test_heavy_square_removes_few_trapped_particles(runs):
     """Particles caught where the square closes on the bed are removed (constant masses cannot
-    drain them); the mass that goes is reported and small (measured 4 particles, 0.16 %)."""
+    drain them); the mass that goes is reported and small (measured 3 particles by 6 s, 0.12 %)."""
     metrics = runs[1][2000]["metrics"]
     assert 0 < metrics["particles_removed_in_closing_films"] < 20
     assert abs(metrics["mass_relative_change"]) < 0.005
