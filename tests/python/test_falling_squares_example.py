@@ -30,6 +30,7 @@ from sph_post.bodies import read_body_csv
 SCENE = "examples/falling_squares/falling_square.toml"
 SETS = ["numerics.dx=0.01", "numerics.threads=1", "output.progress=false", "output.interval=0.1"]
 T_END = {500: 5.0, 1000: 5.0, 2000: 6.0}
+HEAVY_WINDOW_START = 3.0  # s: the heavy square's contact is read from here to T_END
 
 
 def test_the_example_scene_sets_the_numerics(repo_root):
@@ -55,10 +56,15 @@ def runs(run_scene, repo_root, tmp_path_factory):
     return dirs, summaries
 
 
-def last_second(d):
+def since(d, t0):
+    """The square's time series and the mask of its rows from t0 on."""
     b = read_body_csv(d, "square")
-    m = b["t"] >= b["t"][-1] - 1.0
-    return b, m
+    return b, np.asarray(b["t"]) >= t0
+
+
+def last_second(d):
+    b, _ = since(d, 0.0)
+    return b, np.asarray(b["t"]) >= b["t"][-1] - 1.0
 
 
 def test_light_square_settles_corner_down_within_3_deg(runs):
@@ -101,15 +107,13 @@ def test_heavy_square_lies_flat_on_the_bed(runs):
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "contact 105.2 N/m over 3-6 s against 98.1 (+7.2 %; +5.7 % over 3-8 s, single seconds -0.1 to +11.4 %), and "
     "growing when the run goes on: +29.5 / +37.2 % over 13-14 / 18-19 s (2026-12-25): the "
-    "fluid's pressure falls while an unreported force of 90 -> 290 N/m (4-12 % of the fluid's "
-    "weight) holds it up and its particles pack closer than their volumes (kernel sum 1.02 -> "
-    "1.06); docs/bodies.md"))
+    "fluid's particles pack closer than their volumes (kernel sum 1.02 -> 1.06) and the element "
+    "loads' local-pressure reading drifts from the momentum the fluid exchanges (the tank's by "
+    "90 -> 290 N/m, 4-12 % of the fluid's weight); docs/bodies.md"))
 def test_heavy_square_contact_force_balances_submerged_weight(runs):
     """Over 3-6 s, the seconds after the landing: the mean over three seconds, not one second,
     so that the reading does not depend on where the tank's swings stand at the end."""
-    b = read_body_csv(runs[0][2000], "square")
-    t = np.asarray(b["t"])
-    m = t >= 3.0
+    b, m = since(runs[0][2000], HEAVY_WINDOW_START)
     f = np.asarray(b["contact_fy"])[m].mean()
     assert f == pytest.approx((2000 - 1000) * 9.81 * 0.01, rel=0.02), f"contact {f:.1f} N/m"  # 105.2
 

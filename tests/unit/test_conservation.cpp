@@ -124,8 +124,7 @@ struct ClosedBoxRun {
   double impulse_time, elapsed;
 };
 
-// A perturbed fluid block in a closed box, 40 steps, with the RK3-weighted wall impulse.
-// The perturbed fluid block of base_config in a closed box.
+// base_config's fluid block in a closed box (perturb() sets the flow).
 SimConfig closed_box_config(int dim, bool wall_renormalisation) {
   SimConfig c = base_config(dim, 2);
   c.wall_renormalisation = wall_renormalisation;
@@ -137,6 +136,7 @@ SimConfig closed_box_config(int dim, bool wall_renormalisation) {
   return c;
 }
 
+// A perturbed fluid block in a closed box, 40 steps, with the RK3-weighted wall impulse.
 ClosedBoxRun run_closed_box(int dim, bool wall_renormalisation) {
   Solver s(closed_box_config(dim, wall_renormalisation));
   perturb(s, dim);
