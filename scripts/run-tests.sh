@@ -14,8 +14,13 @@ ctest_rc=0
 ctest --test-dir build --output-on-failure --no-tests=error -j"$JOBS" || ctest_rc=$?
 
 pytest_rc=0
-# --durations: every run lists its slowest tests, to keep the suite within its budget
-.venv/bin/python -m pytest tests/python -q --durations=15 || pytest_rc=$?
+# The test files go to JOBS workers (pytest-xdist), each file whole to one worker (its
+# module fixtures run once), longest first (conftest.py, SLOWEST_FIRST), and every run on one
+# OpenMP thread: the CI-size runs gain 12 % from a second thread (2D tank, 10 s: 15.5 s on
+# one, 13.8 s on two), so two one-thread workers do nearly twice the work of one.
+# --durations: every run lists its slowest tests, to keep the suite within its budget.
+OMP_NUM_THREADS=1 .venv/bin/python -m pytest tests/python -q --durations=15 \
+  -n "$JOBS" --dist loadfile --no-loadscope-reorder || pytest_rc=$?
 
 status=0
 if [ "$ctest_rc" -ne 0 ]; then

@@ -10,6 +10,9 @@ run_scene    run_scene(scene_path, out_dir, sets=[...], check=True, timeout=None
              ``sph-ale run SCENE --out DIR --set k=v ...``
 liggghts_exe build/bin/liggghts-sph (the project's LIGGGHTS launcher); the environment
              variable LIGGGHTS_EXE overrides it (e.g. /usr/bin/liggghts for a peer run)
+
+Order: the files in SLOWEST_FIRST run first, the rest after them in their usual order, so
+that scripts/run-tests.sh's two workers (pytest-xdist, whole files) finish together.
 """
 import os
 import sys
@@ -21,6 +24,28 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO_ROOT / "python"))
 
 from sph_post import runner  # noqa: E402
+
+# The slowest files, longest first: seconds of each on the 2-core machine (pytest
+# --durations=0, 2026-12-25, one worker, two threads per run). Keep in step with the
+# --durations list that scripts/run-tests.sh prints.
+SLOWEST_FIRST = (
+    "test_falling_squares_example.py",  # 563 s (three runs side by side)
+    "test_hydrostatic.py",  # 281 s
+    "test_open_channel.py",  # 227 s
+    "test_falling_squares.py",  # 140 s
+    "test_liggghts_floating_spheres.py",  # 92 s
+    "test_wedge.py",  # 87 s
+    "test_liggghts_mpi.py",  # 77 s
+    "test_liggghts_drifting_disk.py",  # 54 s
+    "test_dambreak_pressure.py",  # 39 s
+    "test_liggghts_workflow.py",  # 35 s
+)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Slowest files first (stable: the order within a file and among the others is kept)."""
+    rank = {name: k for k, name in enumerate(SLOWEST_FIRST)}
+    items.sort(key=lambda item: rank.get(Path(str(item.fspath)).name, len(rank)))
 
 
 @pytest.fixture(scope="session")
