@@ -17,7 +17,7 @@ Measured 2026-12-24 (docs/bodies.md, "Constant particle masses"), frames every 0
   seconds from 8 s: the error grows (docs/bodies.md "The heavy square run on"); 3 particles
   removed by 6 s (4, 0.16 % of the mass, by 8 s) where the square closed on the bed.
 The three runs go side by side, one thread each (5, 5 and 6 s; about 8 min on the 2-core
-CI machine)."""
+CI machine alone, 14 min beside the other pytest worker of scripts/run-tests.sh)."""
 import tomllib
 from concurrent.futures import ThreadPoolExecutor
 
