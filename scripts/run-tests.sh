@@ -16,8 +16,10 @@ ctest --test-dir build --output-on-failure --no-tests=error -j"$JOBS" || ctest_r
 pytest_rc=0
 # The test files go to JOBS workers (pytest-xdist), each file whole to one worker (its
 # module fixtures run once), longest first (conftest.py, SLOWEST_FIRST), and every run on one
-# OpenMP thread: the CI-size runs gain 12 % from a second thread (2D tank, 10 s: 15.5 s on
-# one, 13.8 s on two), so two one-thread workers do nearly twice the work of one.
+# OpenMP thread (two workers of two threads each would oversubscribe the cores). Small runs
+# gain little from a second thread (2D tank, 10 s: 15.5 s on one, 13.8 s on two), larger ones
+# more (the 3D tank, the wedge), so the suite gains about 10 %: 1545 s of pytest on two
+# workers against 1650-1762 s on one (2026-12-25).
 # --durations: every run lists its slowest tests, to keep the suite within its budget.
 OMP_NUM_THREADS=1 .venv/bin/python -m pytest tests/python -q --durations=15 \
   -n "$JOBS" --dist loadfile --no-loadscope-reorder || pytest_rc=$?
