@@ -16,10 +16,8 @@ ctest --test-dir build --output-on-failure --no-tests=error -j"$JOBS" || ctest_r
 pytest_rc=0
 # The test files go to JOBS workers (pytest-xdist), each file whole to one worker (its
 # module fixtures run once), longest first (conftest.py, SLOWEST_FIRST), and every run on one
-# OpenMP thread (two workers of two threads each would oversubscribe the cores). Small runs
-# gain little from a second thread (2D tank, 10 s: 15.5 s on one, 13.8 s on two), larger ones
-# more (the 3D tank, the wedge). pytest on two workers took 1545 s and, in a clean-clone
-# .ci/run 50 min later, 1063 s, against 1650-1762 s on one (2026-12-25; a noisy machine).
+# OpenMP thread (two workers of two threads each would oversubscribe the cores); the times
+# measured both ways: docs/validation.md, the suite's row of "Where each target stands".
 # --durations: every run lists its slowest tests, to keep the suite within its budget.
 OMP_NUM_THREADS=1 .venv/bin/python -m pytest tests/python -q --durations=15 \
   -n "$JOBS" --dist loadfile --no-loadscope-reorder || pytest_rc=$?
