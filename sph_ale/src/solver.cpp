@@ -177,15 +177,17 @@ void Solver::build_neighbours() {
         const Vec3 xi = P.x[i];
         const std::size_t np0 = np, nw0 = nw;
         buf.reserve(np + most_pairs, nw + most_walls);
-        particle_grid_.for_each_within<Dim>(xi, s2, [&](std::size_t j, const Vec3& d, double r2) {
-          if (j == i) return;
-          const double r = std::sqrt(r2);
+        // the neighbours within the support (grid slots and r^2, written in place by a
+        // branch-free pass over the candidates), then their kernel gradients
+        np += particle_grid_.collect_within<Dim>(xi, s2, i, buf.j.data() + np, buf.dw.data() + np);
+        for (std::size_t k = np0; k < np; ++k) {
+          const std::size_t slot = buf.j[k];
+          const double r = std::sqrt(buf.dw[k]);
           const double dw = -kernel_.derivative(r);
-          buf.j[np] = j;
-          buf.dw[np] = dw;
-          buf.grad[np] = (dw / r) * d;  // |W'| e_ij
-          ++np;
-        });
+          buf.j[k] = particle_grid_.sorted(slot);
+          buf.dw[k] = dw;
+          buf.grad[k] = (dw / r) * particle_grid_.offset<Dim>(slot, xi);  // |W'| e_ij
+        }
         element_grid_.for_each_within<Dim>(xi, s2, [&](std::size_t b, const Vec3&, double r2) {
           buf.b[nw] = b;
           buf.w[nw] = kernel_.value(std::sqrt(r2));
