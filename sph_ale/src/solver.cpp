@@ -35,6 +35,8 @@ double automatic_c0(const SimConfig& cfg) {
 }
 
 constexpr double kMinParallelPairs = 8000.0;  // particle pairs per stage (update_derived)
+// Skin of the candidate pairs, in supports (build_neighbours)
+constexpr double kCandidateSkin = 0.1;
 }  // namespace
 
 Solver::Solver(const SimConfig& config)
@@ -83,8 +85,11 @@ Solver::Solver(const SimConfig& config)
 
   const double support = kernel_.support();
   const Vec3 pad = Vec3::Constant(support);
-  // half-support cells, two on each side: a third fewer candidate pairs than support cells
-  particle_grid_.configure(config_.dimension, config_.domain_min - pad, config_.domain_max + pad, 0.5 * support, 2);
+  // cells of half the candidates' reach (support + skin), two on each side: a third fewer
+  // candidates than cells of that reach
+  candidate_skin_ = kCandidateSkin * support;
+  particle_grid_.configure(config_.dimension, config_.domain_min - pad, config_.domain_max + pad,
+                           0.5 * (support + candidate_skin_), 2);
   element_grid_.configure(config_.dimension, config_.domain_min - pad, config_.domain_max + pad, support);
 }
 
@@ -133,12 +138,40 @@ void Solver::update_derived() {
   }
 }
 
+// The candidates of the last grid build still hold every pair within the support while no
+// particle has moved more than half the skin since (two particles close by at most the
+// skin), nobody was added, removed or renumbered, and the grid was not rebuilt in between.
+// Under a domain decomposition the halo is re-exchanged every stage: always rebuilt there.
+bool Solver::candidates_usable() const {
+  const Particles& P = particles_;
+  if (!candidates_valid_ || decomp_ || lists_renumbered_ || candidate_x_.size() != P.size() ||
+      candidate_start_.size() != owned() + 1)
+    return false;
+  const double limit2 = 0.25 * candidate_skin_ * candidate_skin_;
+  const std::size_t n = P.size();
+  int moved = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved) if (parallel_)
+  for (std::size_t i = 0; i < n; ++i) moved |= (P.x[i] - candidate_x_[i]).squaredNorm() <= limit2 ? 0 : 1;  // NaN: moved
+  return moved == 0;
+}
+
 void Solver::build_neighbours() {
   Particles& P = particles_;
   const std::size_t n = owned();  // lists for owned particles; the grid holds the halo too
   const double support = kernel_.support();
   const double s2 = support * support;
-  particle_grid_.build(P.x);
+  const double reach = support + candidate_skin_, reach2 = reach * reach;
+  // Candidate pairs (a Verlet list with a skin): a grid build lists each particle's
+  // candidates within support + skin; a stage while they hold lists its pairs from them
+  // (1.2x the pairs in 2D, 1.3x in 3D, against 2x for a scan of the grid's cells), and
+  // the grid keeps the slots of that build. The pairs are the same either way, in the
+  // slot order of the last build.
+  const bool rebuild = !candidates_usable();
+  if (rebuild) {
+    particle_grid_.build(P.x);
+    candidate_x_ = P.x;
+    candidate_start_.resize(n + 1);
+  }
   element_grid_.build(elements_.x);
   pair_start_.resize(n + 1);
   wall_start_.resize(n + 1);
@@ -170,23 +203,46 @@ void Solver::build_neighbours() {
     const int nt = omp_get_num_threads();
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
     NeighbourBuffer& buf = neighbour_buffers_[t];
-    std::size_t np = 0, nw = 0;  // pairs and wall pairs listed so far in this block
-    const std::size_t most_pairs = particle_grid_.max_near(), most_walls = element_grid_.max_near();
+    std::size_t np = 0, nw = 0, nc = 0;  // pairs, wall pairs and candidates listed so far in this block
+    const std::size_t most_near = particle_grid_.max_near(), most_walls = element_grid_.max_near();
     const auto list_block = [&]<int Dim>() {
       for (std::size_t i = lo; i < hi; ++i) {
         const Vec3 xi = P.x[i];
         const std::size_t np0 = np, nw0 = nw;
-        buf.reserve(np + most_pairs, nw + most_walls);
-        // the neighbours within the support (grid slots and r^2, written in place by a
-        // branch-free pass over the candidates), then their kernel gradients
-        np += particle_grid_.collect_within<Dim>(xi, s2, i, buf.j.data() + np, buf.dw.data() + np);
+        // the candidates' slots: from the grid (within support + skin, a branch-free pass
+        // over the cells' points) or from the last build
+        const std::size_t* slots;
+        std::size_t count;
+        if (rebuild) {
+          if (buf.candidates.size() < nc + most_near) buf.candidates.resize(2 * (nc + most_near));
+          if (buf.dw.size() < np + most_near) buf.reserve(np + most_near, 0);
+          // the r^2 written to buf.dw are not used: the pass below takes them from positions
+          count = particle_grid_.collect_within<Dim>(xi, reach2, i, buf.candidates.data() + nc, buf.dw.data() + np);
+          slots = buf.candidates.data() + nc;
+          candidate_start_[i + 1] = count;
+          nc += count;
+        } else {
+          slots = candidate_slot_.data() + candidate_start_[i];
+          count = candidate_start_[i + 1] - candidate_start_[i];
+        }
+        buf.reserve(np + count, nw + most_walls);
+        // the pairs within the support (written in place, the count advanced by the test),
+        // then their kernel gradients
+        for (std::size_t c = 0; c < count; ++c) {
+          const std::size_t j = particle_grid_.sorted(slots[c]);
+          const Vec3& xj = P.x[j];
+          const Vec3 d(xj[0] - xi[0], xj[1] - xi[1], Dim == 3 ? xj[2] - xi[2] : 0.0);
+          const double r2 = Dim == 3 ? d[0] * d[0] + d[1] * d[1] + d[2] * d[2] : d[0] * d[0] + d[1] * d[1];
+          buf.j[np] = j;
+          buf.dw[np] = r2;
+          buf.grad[np] = d;
+          np += static_cast<std::size_t>(r2 < s2);
+        }
         for (std::size_t k = np0; k < np; ++k) {
-          const std::size_t slot = buf.j[k];
           const double r = std::sqrt(buf.dw[k]);
           const double dw = -kernel_.derivative(r);
-          buf.j[k] = particle_grid_.sorted(slot);
           buf.dw[k] = dw;
-          buf.grad[k] = (dw / r) * particle_grid_.offset<Dim>(slot, xi);  // |W'| e_ij
+          buf.grad[k] = (dw / r) * buf.grad[k];  // |W'| e_ij
         }
         element_grid_.for_each_within<Dim>(xi, s2, [&](std::size_t b, const Vec3&, double r2) {
           buf.b[nw] = b;
@@ -221,6 +277,11 @@ void Solver::build_neighbours() {
         pair_start_[i + 1] += pair_start_[i];
         wall_start_[i + 1] += wall_start_[i];
       }
+      if (rebuild) {
+        candidate_start_[0] = 0;
+        for (std::size_t i = 0; i < n; ++i) candidate_start_[i + 1] += candidate_start_[i];
+        if (candidate_slot_.size() < candidate_start_[n]) candidate_slot_.resize(candidate_start_[n]);
+      }
       const std::size_t np = pair_start_[n], nw = wall_start_[n];
       swap_first_block();  // the lists hold the first block; the others are copied in below
       // the arrays only grow (their sizes are capacities; pair_start_ and wall_start_ say
@@ -236,6 +297,7 @@ void Solver::build_neighbours() {
       grow(wall_w_, nw);
       grow(wall_pstar_, nw);
     }  // implicit barrier
+    if (rebuild) std::copy_n(buf.candidates.begin(), nc, candidate_slot_.begin() + candidate_start_[lo]);
     if (t > 0) {
       std::copy_n(buf.j.begin(), np, pair_j_.begin() + pair_start_[lo]);
       std::copy_n(buf.dw.begin(), np, pair_dw_.begin() + pair_start_[lo]);
@@ -283,6 +345,7 @@ void Solver::build_neighbours() {
       }
     }
   }
+  candidates_valid_ = true;
   compute_element_contact();
   compute_wall_factors();
 }

@@ -245,6 +245,7 @@ class Solver {
     std::vector<std::size_t> j, b;
     std::vector<double> dw, w;
     std::vector<Vec3> grad;
+    std::vector<std::size_t> candidates;  // candidate slots of the block (at a grid build)
     // room for np pairs and nw wall pairs (grows geometrically, capacity kept)
     void reserve(std::size_t np, std::size_t nw) {
       if (j.size() < np) { const std::size_t s = 2 * np; j.resize(s); dw.resize(s); grad.resize(s); }
@@ -306,6 +307,14 @@ class Solver {
   double max_speed_seen_ = 0.0;
   double lattice_neighbours_ = 1.0;  // neighbours within a support on the initial lattice
   bool lists_renumbered_ = false;  // particles removed since the lists were built (element_clearance)
+  // Candidate pairs (Verlet 1967): each particle's neighbours within support + skin at the
+  // last grid build, as grid slots in slot order; a stage lists its pairs from them while
+  // no particle has moved more than skin / 2 since (build_neighbours).
+  bool candidates_valid_ = false;
+  double candidate_skin_ = 0.0;
+  std::vector<std::size_t> candidate_start_, candidate_slot_;
+  std::vector<Vec3> candidate_x_;  // the positions at the build
+  bool candidates_usable() const;
 };
 
 }  // namespace sph_ale
