@@ -1,8 +1,10 @@
 // Cell-linked list (Hockney & Eastwood 1988): points are binned into cubic cells, sorted by
 // cell with a counting sort; the points within reach * cell_size of a point lie in the
-// (2 reach + 1)^d surrounding cells. Cells of half the kernel support with reach 2 visit
-// 6.25 support^2 in 2D (15.6 support^3 in 3D) instead of the 9 (27) of support-sized
-// cells. Rebuilt every stage in O(N) without allocation once the buffers have grown.
+// (2 reach + 1)^d surrounding cells. Cells of half the search radius with reach 2 visit
+// 6.25 radius^2 in 2D (15.6 radius^3 in 3D) instead of the 9 (27) of radius-sized cells.
+// Rebuilt in O(N) without allocation once the buffers have grown: the solver's particle
+// grid when its candidate pairs expire (solver.cpp, build_neighbours), the element grid
+// every stage.
 #pragma once
 #include <array>
 #include <cstddef>
