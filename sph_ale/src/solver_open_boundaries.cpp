@@ -118,8 +118,8 @@ void Solver::apply_open_boundaries() {
   // the neighbours' particles at the end of the step, so that every rank decides as a
   // single rank would (collective; the same inflows on every rank)
   if (decomp_) decomp_->exchange_halo(P, n_owned_);
-  particle_grid_.build(P.x);  // the positions at the end of the step (rebuilt each stage anyway)
-  candidates_valid_ = false;  // their slots were those of the grid's last build
+  particle_grid_.build(P.x);  // the positions at the end of the step
+  candidates_valid_ = false;  // the candidate pairs (build_neighbours) held the slots of the grid's last build
   const double dx = config_.dx, r2 = dx * dx, reach2 = 2.25 * dx * dx;
   const double g = config_.gravity.norm();
   const Vec3 up = g > 0.0 ? Vec3(-config_.gravity / g) : Vec3::Zero();
