@@ -128,6 +128,12 @@ const std::vector<KeySpec>& keys() {
        .description = "body-force limit dt <= force_cfl sqrt(h / |a|)", .min = 0.0,
        .min_exclusive = true,
        .set = [](Target& t, const Value& v) { t.cfg.force_cfl = v.number; }},
+      {.path = "numerics.neighbour_skin", .type = T::Number, .default_text = "0.1",
+       .description = "skin of the candidate pairs, in kernel supports: the grid is rebuilt once a "
+                      "particle has moved skin / 2 (0 = every stage); only the order of the sums "
+                      "depends on it",
+       .min = 0.0, .max = 1.0,
+       .set = [](Target& t, const Value& v) { t.cfg.neighbour_skin = v.number; }},
       {.path = "numerics.wall_damping_limit", .type = T::Number, .default_text = "0",
        .description = "cap C on lambda dt of the walls' acoustic term rho c (u_w - u).n "
                       "(lambda = 2 c sum_b s_b W_b |T^-1|): scaled by min(1, C / (lambda cfl h / c0)); "

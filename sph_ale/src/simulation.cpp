@@ -307,6 +307,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       {"mpi_ranks", ranks},
       {"surface_elements", solver.elements().size()},
       {"steps", solver.steps()},
+      {"neighbour_builds", solver.neighbour_builds()},
       {"simulated_time_s", solver.time()},
       {"dt_min_s", dt_min < 1e300 ? dt_min : 0.0},
       {"dt_max_s", dt_max},

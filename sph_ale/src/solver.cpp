@@ -35,8 +35,6 @@ double automatic_c0(const SimConfig& cfg) {
 }
 
 constexpr double kMinParallelPairs = 8000.0;  // particle pairs per stage (update_derived)
-// Skin of the candidate pairs, in supports (build_neighbours)
-constexpr double kCandidateSkin = 0.1;
 }  // namespace
 
 Solver::Solver(const SimConfig& config)
@@ -52,6 +50,9 @@ Solver::Solver(const SimConfig& config)
   if (config_.blocks.empty() && !(config_.c0 > 0.0)) config_.c0 = 1.0;  // no fluid: unused
   if (!(config_.c0 > 0.0))
     throw std::invalid_argument("fluid.c0 = 0 (automatic) needs gravity and a fluid column; set fluid.c0");
+  if (!(config_.neighbour_skin >= 0.0 && config_.neighbour_skin <= 1.0))
+    throw std::invalid_argument("numerics.neighbour_skin must be in [0, 1] (supports), got " +
+                                std::to_string(config_.neighbour_skin));
   if (config_.threads > 0) omp_set_num_threads(config_.threads);
   eos_.rho0 = config_.rho0;
   eos_.c0 = config_.c0;
@@ -87,7 +88,7 @@ Solver::Solver(const SimConfig& config)
   const Vec3 pad = Vec3::Constant(support);
   // cells of half the candidates' reach (support + skin), two on each side: a third fewer
   // candidates than cells of that reach
-  candidate_skin_ = kCandidateSkin * support;
+  candidate_skin_ = config_.neighbour_skin * support;
   particle_grid_.configure(config_.dimension, config_.domain_min - pad, config_.domain_max + pad,
                            0.5 * (support + candidate_skin_), 2);
   element_grid_.configure(config_.dimension, config_.domain_min - pad, config_.domain_max + pad, support);
@@ -109,8 +110,13 @@ std::size_t Solver::remove_owned_if(const std::function<bool(std::size_t)>& remo
   P.resize(owned());  // the halo is rebuilt at the next stage
   const std::size_t removed = P.remove_unless([&](std::size_t i) { return !remove(i); });
   if (decomp_) n_owned_ = P.size();
-  lists_renumbered_ = lists_renumbered_ || removed > 0;
+  if (removed > 0) particles_renumbered();
   return removed;
+}
+
+void Solver::particles_renumbered() {
+  lists_renumbered_ = true;
+  candidates_valid_ = false;
 }
 
 Particles Solver::gathered_particles() const {
@@ -140,13 +146,13 @@ void Solver::update_derived() {
 
 // The candidates of the last grid build still hold every pair within the support while no
 // particle has moved more than half the skin since (two particles close by at most the
-// skin), nobody was added, removed or renumbered, and the grid was not rebuilt in between.
-// Under a domain decomposition the halo is re-exchanged every stage: always rebuilt there.
+// skin) and they are valid: nobody was removed or renumbered (particles_renumbered) and
+// the grid was not rebuilt in between (the inflows). The sizes guard against particles
+// added through particles(). Under a domain decomposition the halo is re-exchanged every
+// stage: always rebuilt there.
 bool Solver::candidates_usable() const {
   const Particles& P = particles_;
-  if (!candidates_valid_ || decomp_ || lists_renumbered_ || candidate_x_.size() != P.size() ||
-      candidate_start_.size() != owned() + 1)
-    return false;
+  if (!candidates_valid_ || decomp_ || candidate_x_.size() != P.size()) return false;
   const double limit2 = 0.25 * candidate_skin_ * candidate_skin_;
   const std::size_t n = P.size();
   int moved = 0;
@@ -171,6 +177,7 @@ void Solver::build_neighbours() {
     particle_grid_.build(P.x);
     candidate_x_ = P.x;
     candidate_start_.resize(n + 1);
+    ++neighbour_builds_;
   }
   element_grid_.build(elements_.x);
   pair_start_.resize(n + 1);
@@ -215,9 +222,7 @@ void Solver::build_neighbours() {
         std::size_t count;
         if (rebuild) {
           if (buf.candidates.size() < nc + most_near) buf.candidates.resize(2 * (nc + most_near));
-          if (buf.dw.size() < np + most_near) buf.reserve(np + most_near, 0);
-          // the r^2 written to buf.dw are not used: the pass below takes them from positions
-          count = particle_grid_.collect_within<Dim>(xi, reach2, i, buf.candidates.data() + nc, buf.dw.data() + np);
+          count = particle_grid_.collect_within<Dim>(xi, reach2, i, buf.candidates.data() + nc);
           slots = buf.candidates.data() + nc;
           candidate_start_[i + 1] = count;
           nc += count;

@@ -108,7 +108,7 @@ void Solver::apply_open_boundaries() {
     return true;
   });
   if (decomp_) n_owned_ = P.size();
-  lists_renumbered_ = lists_renumbered_ || removed > 0;
+  if (removed > 0) particles_renumbered();
   absorb_outgoing_waves();
 
   // inflows: a particle dx/2 in front of each element with no particle within dx of it

@@ -4,7 +4,7 @@
 // (clamped into the boundary cells); max_near bounds the candidates everywhere (the solver
 // sizes its list buffers with it); the 2D form gives the same points, d and r2; and
 // collect_within (the solver's branch-free form) gives for_each_within's points but the
-// skipped one, in the same order, with the same d and r2 to the last bit.
+// skipped one, in the same order.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -50,32 +50,22 @@ void check_against_brute_force(int dim, int reach) {
       std::sort(found2.begin(), found2.end());
       EXPECT_EQ(found2, found);
     }
-    // the branch-free form: the same sequence without point i, bit for bit
+    // the branch-free form: the same sequence without point i
     std::vector<std::size_t> slots(grid.max_near());
-    std::vector<double> r2s(grid.max_near());
     std::vector<std::size_t> sequence;
-    std::vector<Vec3> offsets;
-    std::vector<double> squared;
-    const auto record = [&](std::size_t j, const Vec3& d, double r2) {
-      if (j == i) return;
-      sequence.push_back(j);
-      offsets.push_back(d);
-      squared.push_back(r2);
+    const auto record = [&](std::size_t j, const Vec3&, double) {
+      if (j != i) sequence.push_back(j);
     };
     std::size_t count = 0;
     if (dim == 2) {
       grid.for_each_within<2>(pts[i], r2max, record);
-      count = grid.collect_within<2>(pts[i], r2max, i, slots.data(), r2s.data());
+      count = grid.collect_within<2>(pts[i], r2max, i, slots.data());
     } else {
       grid.for_each_within<3>(pts[i], r2max, record);
-      count = grid.collect_within<3>(pts[i], r2max, i, slots.data(), r2s.data());
+      count = grid.collect_within<3>(pts[i], r2max, i, slots.data());
     }
     ASSERT_EQ(count, sequence.size()) << "point " << i << " dim " << dim << " reach " << reach;
-    for (std::size_t k = 0; k < count; ++k) {
-      EXPECT_EQ(grid.sorted(slots[k]), sequence[k]);
-      EXPECT_EQ(r2s[k], squared[k]);
-      EXPECT_EQ(dim == 2 ? grid.offset<2>(slots[k], pts[i]) : grid.offset<3>(slots[k], pts[i]), offsets[k]);
-    }
+    for (std::size_t k = 0; k < count; ++k) EXPECT_EQ(grid.sorted(slots[k]), sequence[k]);
     EXPECT_LE(visited, grid.max_near());
     EXPECT_GE(visited, found.size());
   }

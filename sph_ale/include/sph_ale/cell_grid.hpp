@@ -46,14 +46,12 @@ class CellGrid {
     });
   }
   // The points for_each_within<Dim> passes, except the point `skip` (the caller's own
-  // particle), in the same order: their slots in the cell-sorted order (slot[], read back
-  // with sorted() and offset()) and squared distances (r2[]), each array with room for
-  // max_near() entries; returns their count. Every candidate is written and the count
-  // advanced by the test's outcome, so the one candidate in two that fails the distance
-  // test costs no mispredicted branch.
+  // particle), in the same order: their slots in the cell-sorted order (slot[], with room
+  // for max_near() entries; read back with sorted()); returns their count. Every candidate
+  // is written and the count advanced by the test's outcome, so the one candidate in two
+  // that fails the distance test costs no mispredicted branch.
   template <int Dim>
-  std::size_t collect_within(const Vec3& pos, double radius2, std::size_t skip, std::size_t* slot,
-                             double* r2) const {
+  std::size_t collect_within(const Vec3& pos, double radius2, std::size_t skip, std::size_t* slot) const {
     static_assert(Dim == 2 || Dim == 3);
     const double px = pos[0], py = pos[1], pz = pos[2];
     std::size_t count = 0;
@@ -63,17 +61,10 @@ class CellGrid {
         const double dz = Dim == 3 ? sorted_x_[k][2] - pz : 0.0;
         const double rr = Dim == 3 ? dx * dx + dy * dy + dz * dz : dx * dx + dy * dy;
         slot[count] = k;
-        r2[count] = rr;
         count += static_cast<std::size_t>((rr < radius2) & (sorted_[k] != skip));
       }
     });
     return count;
-  }
-  // d = x - pos for the point at a slot, as for_each_within<Dim> passes it.
-  template <int Dim>
-  Vec3 offset(std::size_t slot, const Vec3& pos) const {
-    const Vec3& x = sorted_x_[slot];
-    return Vec3(x[0] - pos[0], x[1] - pos[1], Dim == 3 ? x[2] - pos[2] : 0.0);
   }
   // An upper bound of the points for_each_near visits around any position, from the
   // fullest cell of the last build: (2 reach + 1)^d cells of at most that many points (O(1),

@@ -127,6 +127,11 @@ struct SimConfig {
   // pressure is scaled by min(1, C / (lambda_i cfl h / c0)). 0 = off (the default); 1 lifts
   // the dam break's stable cfl from 1.0 to 1.3 (docs/validation.md, Speed).
   double wall_damping_limit = 0.0;
+  // Skin of the candidate pairs (Verlet 1967; solver.cpp, build_neighbours), in kernel
+  // supports: a grid build lists each particle's neighbours within (1 + skin) support, and
+  // the stages that follow list their pairs from those until a particle has moved skin / 2.
+  // 0 = the grid is rebuilt every stage. Only the order of the sums depends on it.
+  double neighbour_skin = 0.1;
   double max_dt = 0.0;      // s, upper bound of the step; 0 = none (needed without fluid)
   int threads = 0;          // OpenMP threads, 0 = default
 

@@ -118,6 +118,9 @@ class Solver {
 
   double time() const { return time_; }
   std::size_t steps() const { return steps_; }
+  // Builds of the particle grid and candidate pairs so far (three stages a step; fewer
+  // builds with a larger numerics.neighbour_skin).
+  std::size_t neighbour_builds() const { return neighbour_builds_; }
   // One entry per [[open_boundary]], in the configuration's order: this rank's part.
   const std::vector<OpenBoundaryTotals>& open_boundaries() const { return open_totals_; }
   // The same summed over the ranks (collective under a decomposition).
@@ -312,9 +315,12 @@ class Solver {
   // no particle has moved more than skin / 2 since (build_neighbours).
   bool candidates_valid_ = false;
   double candidate_skin_ = 0.0;
+  std::size_t neighbour_builds_ = 0;
   std::vector<std::size_t> candidate_start_, candidate_slot_;
   std::vector<Vec3> candidate_x_;  // the positions at the build
   bool candidates_usable() const;
+  // After particles were removed (or reordered): the lists and candidates name others now.
+  void particles_renumbered();
 };
 
 }  // namespace sph_ale
