@@ -71,7 +71,8 @@ void Solver::add_open_boundaries() {
     outflow_waves_.push_back({!inflow && o.absorbing && height > 0.0, std::max(o.level - bottom, 0.0), o.level});
   }
   // the steady outflow velocity of the absorbing outflows (absorb_outgoing_waves): the
-  // inflows' discharge over the absorbing outflows' wetted area
+  // inflows' discharge over the absorbing outflows' wetted area, the part of each below its
+  // level (all of it for an outflow under a cover, whose top lies below the level)
   double inflow_rate = 0.0, wetted = 0.0;
   for (std::size_t k = 0; k < config_.open_boundaries.size(); ++k) {
     const OpenBoundarySpec& o = config_.open_boundaries[k];
@@ -79,7 +80,10 @@ void Solver::add_open_boundaries() {
     for (int d = 0; d < config_.dimension; ++d)
       if (d != o.axis) area *= o.max[d] - o.min[d];
     if (o.kind == OpenBoundarySpec::Kind::Inflow) inflow_rate += o.speed * area;
-    if (outflow_waves_[k].absorbing) wetted += area * outflow_waves_[k].depth / std::abs((o.max - o.min).dot(up));
+    if (outflow_waves_[k].absorbing) {
+      const double height = std::abs((o.max - o.min).dot(up));
+      wetted += area * std::min(outflow_waves_[k].depth, height) / height;
+    }
   }
   absorbing_steady_velocity_ = wetted > 0.0 ? inflow_rate / wetted : 0.0;
 }

@@ -11,11 +11,12 @@ it leave). Measured 2026-12-17 (fourth session) in the comments.
 import json
 import subprocess
 
+import numpy as np
 import pytest
 
 from sph_post import runner
 from sph_post.open_channel import analyse_channel
-from sph_post.outputs import read_fluid_csv
+from sph_post.outputs import read_csv, read_fluid_csv
 
 H, U = 0.4, 0.5
 
@@ -256,3 +257,69 @@ def test_particle_shifting_leaves_the_open_boundaries_alone(run_scene, repo_root
     r = analyse_channel(tmp_path, H, U, window=(3.0, 4.0))
     assert abs(r["mass_balance_error"]) < 1e-10, r["mass_balance_error"]
     assert abs(r["depth_mean_rel"]) < 0.01 and abs(r["rate_in_rel"]) < 0.01, r
+
+
+
+COVERED = channel_2d(0.02, 6.0, """
+[[fluid_block]]
+min = [0.0, 0.0]
+max = [1.0, 0.4]
+velocity = [0.5, 0.0]
+[[fluid_block]]
+min = [1.0, 0.0]
+max = [2.0, 0.3]
+velocity = [0.6667, 0.0]
+[[wall]]
+name = "bed"
+type = "box"
+min = [0.0, 0.0]
+max = [2.0, 0.9]
+open_faces = ["-x", "+x", "+y"]
+[[wall]]
+name = "cover"
+type = "box"
+min = [1.0, 0.3]
+max = [2.05, 0.6]
+fluid_inside = false
+open_faces = ["+x"]
+[[open_boundary]]
+name = "inlet"
+type = "inflow"
+min = [0.0, 0.0]
+max = [0.0, 0.4]
+normal = "+x"
+speed = 0.5
+[[open_boundary]]
+name = "outlet"
+type = "outflow"
+min = [2.0, 0.0]
+max = [2.0, 0.3]
+normal = "-x"
+level = 0.4
+""")
+
+
+def test_absorbing_outflow_under_a_cover_keeps_its_level(run_scene, tmp_path):
+    """The channel's second half under a fixed cover whose underside lies 0.1 m below the
+    water level (as beneath an ice cover): the outflow, 0.3 m high under the cover, is wetted
+    over all of its height, so the steady outflow velocity its absorbing level refers to is
+    U H / 0.3 m = 0.667 m/s, and in the steady state the level is the configured 0.4 m.
+    Bernoulli without losses puts the upstream surface (U^2 H^2 / 0.3^2 - U^2) / 2g = 9.9 mm
+    above it. Measured 2026-12-25 (dx 0.02 m): level at 6 s 0.4024 m, rates over 3-6 s in
+    -1.05 %, out -0.07 % of rho U H. Before the wetted part was capped at the outflow's
+    height, the absorbing outflow took U H / 0.4 m = 0.5 m/s as steady and raised its level
+    against the flow: 0.4302 m, in -1.4 %, out -1.3 % (the upstream level rising with it)."""
+    scene = tmp_path / "covered.toml"
+    scene.write_text(COVERED)
+    out = tmp_path / "out"
+    _, s = run_scene(scene, out, sets=[])
+    assert s["status"] == "completed"
+    ob = read_csv(out / "open_boundaries.csv")
+    t = np.asarray(ob["t"])
+    i0, i1 = np.searchsorted(t, 3.0 - 1e-9), len(t) - 1
+    rates = {k: (ob[f"{k}_mass"][i1] - ob[f"{k}_mass"][i0]) / (t[i1] - t[i0]) / (1000.0 * 0.5 * 0.4) - 1
+             for k in ("inlet", "outlet")}
+    level = s["metrics"]["open_boundaries"]["outlet"]["level_final_m"]
+    print(rates, level)
+    assert abs(level - 0.4) < 0.005, level
+    assert abs(rates["inlet"]) < 0.02 and abs(rates["outlet"]) < 0.02, rates
