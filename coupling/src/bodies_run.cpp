@@ -186,6 +186,20 @@ std::optional<std::string> BodiesRun::check_state(const sph_ale::Solver& solver)
   return std::nullopt;
 }
 
+std::optional<std::string> BodiesRun::stop_reason(const sph_ale::Solver& solver) const {
+  const int dim = solver.config().dimension;
+  const auto& bodies = system_->bodies();
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const BodySpec& spec = config_.bodies[k];
+    const Vec3& x = bodies[k].state().x;
+    for (int d = 0; d < dim; ++d)
+      if (x[d] < spec.stop_min[d] || x[d] > spec.stop_max[d])
+        return "body '" + bodies[k].name() + "' left its stop box (centre at " + std::to_string(x[d]) +
+               " m along axis " + std::to_string(d) + ")";
+  }
+  return std::nullopt;
+}
+
 nlohmann::json BodiesRun::metrics(const sph_ale::Solver& solver) const {
   const int dim = solver.config().dimension;
   nlohmann::json out = nlohmann::json::object();

@@ -57,9 +57,10 @@ void BodySystem::advance_stage(int stage, double dt) {
   }
 }
 
-void BodySystem::end_step(double, double dt, sph_ale::SurfaceElements& elements) {
+void BodySystem::end_step(double t, double dt, sph_ale::SurfaceElements& elements) {
   contacts_.resolve(bodies_, start_, elements, walls_, dt, impulse_);
   contact_count_ = contacts_.last_contacts().size();
+  for (RigidBody& b : bodies_) b.release_if_due(t);  // held bodies (BodySpec::release_time)
   set_stage(0.0, 0, elements);
 }
 
@@ -114,6 +115,8 @@ std::vector<RigidBody> make_bodies(const BodiesConfig& config, int dimension) {
       b.state().q = Quat(Eigen::AngleAxisd(s.angle_deg * std::numbers::pi / 180.0, Vec3::UnitZ()));
       b.state().v = s.velocity;
       b.set_angular_velocity(s.angular_velocity);
+      if (!(s.release_time >= 0.0)) throw std::invalid_argument("release_time must be >= 0");
+      if (s.release_time > 0.0) b.hold_until(s.release_time, s.velocity, s.angular_velocity);
       out.push_back(std::move(b));
     } catch (const sph_ale::StlError& e) {
       throw std::invalid_argument(who + e.what());

@@ -32,6 +32,26 @@ Vec3 RigidBody::inverse_mass() const {
   return m;
 }
 
+void RigidBody::hold_until(double release_time, const Vec3& v, const Vec3& omega) {
+  if (!held_) own_locks_ = locked_;
+  held_ = true;
+  release_time_ = release_time;
+  release_v_ = v;
+  release_omega_ = omega;
+  locked_.fill(true);
+  state_.v = Vec3::Zero();
+  state_.L = Vec3::Zero();
+}
+
+bool RigidBody::release_if_due(double t) {
+  if (!held_ || t < release_time_) return false;
+  held_ = false;
+  locked_ = own_locks_;
+  state_.v = release_v_;
+  set_angular_velocity(release_omega_);
+  return true;
+}
+
 Vec3 RigidBody::omega() const { return inverse_inertia_world() * state_.L; }
 
 void RigidBody::set_angular_velocity(const Vec3& omega) {

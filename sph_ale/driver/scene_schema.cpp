@@ -393,6 +393,19 @@ const std::vector<KeySpec>& keys() {
        .description = "Coulomb friction coefficient of its contacts", .min = 0.0,
        .set = [](Target& t, const Value& v) { t.cfg.bodies.bodies[t.index].friction = v.number; }},
 
+      {.path = "body[].release_time", .type = T::Number, .default_text = "0", .unit = "s",
+       .description = "held fixed (an immovable wall; its loads are reported) until this time, then "
+                      "free with its velocity and angular_velocity (0 = free from the start)",
+       .min = 0.0,
+       .set = [](Target& t, const Value& v) { t.cfg.bodies.bodies[t.index].release_time = v.number; }},
+      {.path = "body[].stop_min", .type = T::Vector, .default_text = "<unbounded>", .unit = "m",
+       .description = "the run stops (status \"stopped\", exit 0) once the body's centre goes below "
+                      "this in any component (e.g. a block drawn under a cover)",
+       .set = [](Target& t, const Value& v) { t.cfg.bodies.bodies[t.index].stop_min = v.vector; }},
+      {.path = "body[].stop_max", .type = T::Vector, .default_text = "<unbounded>", .unit = "m",
+       .description = "the run stops (status \"stopped\", exit 0) once the body's centre goes above "
+                      "this in any component",
+       .set = [](Target& t, const Value& v) { t.cfg.bodies.bodies[t.index].stop_max = v.vector; }},
       {.path = "body[].added_mass_coefficient", .type = T::Number, .default_text = "0",
        .description = "added-mass stabilisation m_a = C rho0 V for light bodies (0 = off; ~1 for round bodies)",
        .min = 0.0,

@@ -120,7 +120,9 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   double last_dt = 0.0;
   std::vector<double> probe_max(cfg.probes.size(), -1e300), probe_tmax(cfg.probes.size(), 0.0);
 
+  double last_frame_t = -1.0;
   auto write_frame = [&](bool vtk) {
+    last_frame_t = solver.time();
     const FluidTotals tot = solver.totals();
     fluid_csv.row({solver.time(), double(solver.steps()), last_dt, tot.kinetic_energy, tot.mass,
                    tot.momentum.x(), tot.momentum.y(), tot.momentum.z(), tot.max_position.x(),
@@ -177,6 +179,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
   RunOutcome outcome;
   std::string status = "completed";
   nlohmann::json blowup_json;
+  std::string stop_message;
   const double eps = 1e-12 * cfg.t_end;
 
   while (solver.time() < cfg.t_end - eps) {
@@ -221,6 +224,13 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       write_frame(true);
       while (next_output <= solver.time() + eps) next_output += cfg.output_interval;
     }
+    if (ext)
+      if (auto why = ext->stop_reason(solver)) {
+        if (last_frame_t != solver.time()) write_frame(true);  // the state it stopped at
+        status = "stopped";
+        stop_message = *why;
+        break;
+      }
     if (writer && cfg.progress && seconds_since(last_progress) > 5.0) {
       last_progress = Clock::now();
       const double el = seconds_since(t_run);
@@ -319,13 +329,15 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       {"metrics", metrics},
   };
   if (!blowup_json.is_null()) summary["blow_up"] = blowup_json;
+  if (!stop_message.empty()) summary["stop_reason"] = stop_message;
   if (writer) {
     std::ofstream out(dir + "/summary.json.tmp");
     out << summary.dump(2) << "\n";
   }
   if (writer) fs::rename(dir + "/summary.json.tmp", dir + "/summary.json");
   if (outcome.exit_code == 0)
-    outcome.message = "completed " + std::to_string(solver.steps()) + " steps, t = " +
+    outcome.message = (stop_message.empty() ? "completed " : "stopped (" + stop_message + ") after ") +
+                      std::to_string(solver.steps()) + " steps, t = " +
                       std::to_string(solver.time()) + " s, wall " + std::to_string(wall_s) +
                       " s; output in " + dir;
   return outcome;

@@ -30,13 +30,14 @@ from sph_post import runner  # noqa: E402
 # --durations list that scripts/run-tests.sh prints.
 SLOWEST_FIRST = (
     "test_falling_squares_example.py",  # 563 s (three runs side by side)
+    "test_open_channel.py",  # 283 s (227 s + the half-covered channel, 2026-12-25)
     "test_hydrostatic.py",  # 281 s
-    "test_open_channel.py",  # 227 s
     "test_falling_squares.py",  # 140 s
     "test_liggghts_floating_spheres.py",  # 92 s
     "test_wedge.py",  # 87 s
     "test_liggghts_mpi.py",  # 77 s
     "test_liggghts_drifting_disk.py",  # 54 s
+    "test_ice_block_at_cover.py",  # 44 s (2026-12-25)
     "test_dambreak_pressure.py",  # 39 s
     "test_liggghts_workflow.py",  # 35 s
 )

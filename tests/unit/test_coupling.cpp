@@ -114,6 +114,34 @@ TEST(RigidBody, LocksHoldTheirVelocity) {
   EXPECT_EQ(b.omega().norm(), 0.0);
 }
 
+// release_time (BodySpec): held, a body is immovable (no acceleration, no impulse moves it)
+// whatever its own locks; released, its own locks return with the velocity it was given.
+TEST(RigidBody, HeldUntilItsReleaseTime) {
+  RigidBody b("block", Shape::box(2, Vec3(0.12, 0.06, 0)), 3.6, 2);
+  b.lock(0);  // its own lock: x held at the given velocity
+  b.hold_until(2.0, Vec3(0.3, 0.1, 0.0), Vec3(0, 0, 1.5));
+  EXPECT_TRUE(b.held());
+  EXPECT_EQ(b.state().v.norm(), 0.0);
+  const BodyState f = b.derivative(Vec3(100.0, 200.0, 0.0), Vec3(0, 0, 50.0));
+  EXPECT_EQ(f.v.norm(), 0.0);
+  EXPECT_EQ(f.L.norm(), 0.0);
+  EXPECT_EQ(f.x.norm(), 0.0);
+  b.apply_impulse(Vec3(1.0, 1.0, 0.0), b.state().x + Vec3(0.05, 0, 0));
+  EXPECT_EQ(b.state().v.norm(), 0.0);
+  EXPECT_EQ(b.omega().norm(), 0.0);
+  EXPECT_EQ(b.inverse_mass().norm(), 0.0);  // infinite mass for contacts
+  EXPECT_FALSE(b.release_if_due(1.999));
+  EXPECT_TRUE(b.release_if_due(2.0));
+  EXPECT_FALSE(b.held());
+  EXPECT_EQ(b.state().v, Vec3(0.3, 0.1, 0.0));
+  EXPECT_NEAR(b.omega().z(), 1.5, 1e-12);
+  const BodyState g = b.derivative(Vec3(100.0, 200.0, 0.0), Vec3(0, 0, 50.0));
+  EXPECT_EQ(g.v.x(), 0.0);  // its own lock is back
+  EXPECT_NEAR(g.v.y(), 200.0 / 3.6, 1e-12);
+  EXPECT_NE(g.L.z(), 0.0);
+  EXPECT_FALSE(b.release_if_due(3.0));  // once
+}
+
 // A square dropped into a closed tank of water: the total momentum of fluid plus body
 // changes by the gravity impulse plus the impulse of the tank walls on the fluid (RK3
 // weighted over the stages, as the solver integrates it). With the exactly conservative

@@ -123,7 +123,8 @@ std::string dump(const sph_ale::scene::Scene& s) {
        << vec_text(b.size) << " " << b.file << " " << b.scale << " " << vec_text(b.translate)
        << " " << vec_text(b.position) << " " << b.angle_deg << " " << b.density << " " << b.mass
        << " " << vec_text(b.velocity) << " " << vec_text(b.angular_velocity) << " ["
-       << b.locks.size() << "] " << b.restitution << " " << b.friction << "\n";
+       << b.locks.size() << "] " << b.restitution << " " << b.friction << " " << b.added_mass_coefficient
+       << " " << b.release_time << " " << vec_text(b.stop_min) << " " << vec_text(b.stop_max) << "\n";
   }
   const auto& k = s.bodies.contact;
   os << "contact " << k.rest_speed << " " << k.iterations << " " << k.slop << "\n";

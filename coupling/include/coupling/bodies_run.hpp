@@ -32,6 +32,8 @@ class BodiesRun : public sph_ale::RunExtension {
   void after_step(const sph_ale::Solver& solver) override;
   void write_frame(const sph_ale::Solver& solver, const std::string& dir, bool vtk) override;
   std::optional<std::string> check_state(const sph_ale::Solver& solver) const override;
+  // A body whose centre left its [stop_min, stop_max] box (BodySpec).
+  std::optional<std::string> stop_reason(const sph_ale::Solver& solver) const override;
   nlohmann::json metrics(const sph_ale::Solver& solver) const override;
 
   const BodySystem& system() const { return *system_; }

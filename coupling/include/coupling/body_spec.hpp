@@ -2,6 +2,7 @@
 // parsing. The standalone driver's scene reader fills it from [[body]] and [contact];
 // every default here is the documented default of the matching scene key.
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,15 @@ struct BodySpec {
   // 0 = off. About 1 for a circle or sphere-like body; needed below the density ratio
   // where the explicit coupling goes unstable (docs/validation.md).
   double added_mass_coefficient = 0.0;
+  // Held fixed (an immovable wall, loads reported) until this time, then free with its
+  // velocity and angular_velocity, e.g. while a flow is spun up around it; s, 0 = free
+  // from the start.
+  double release_time = 0.0;
+  // The run stops (status "stopped", exit code 0) once the body's centre leaves the box
+  // [stop_min, stop_max] (the first dimension components), e.g. when a block has been drawn
+  // under a cover; unbounded by default.
+  Vec3 stop_min = Vec3::Constant(-std::numeric_limits<double>::infinity());
+  Vec3 stop_max = Vec3::Constant(std::numeric_limits<double>::infinity());
 };
 
 struct ContactConfig {

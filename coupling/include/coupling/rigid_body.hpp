@@ -37,6 +37,13 @@ class RigidBody {
   // locks: axis 0..2 translation x, y, z; 3..5 rotation about x, y, z
   void lock(int dof) { locked_[dof] = true; }
   bool locked(int dof) const { return locked_[dof]; }
+  // Held fixed until release_time (s): every degree of freedom locked at zero velocity
+  // (an immovable wall for the fluid and for contacts), while its loads are computed as
+  // usual. release_if_due(t) then restores its own locks and gives it the velocity v and
+  // the rotation rate omega; it returns true when it released the body.
+  void hold_until(double release_time, const Vec3& v, const Vec3& omega);
+  bool release_if_due(double t);
+  bool held() const { return held_; }
 
   double restitution() const { return restitution_; }
   double friction() const { return friction_; }
@@ -86,6 +93,10 @@ class RigidBody {
   Mat3 inertia_body_;
   Mat3 inverse_inertia_body_;
   std::array<bool, 6> locked_{};
+  bool held_ = false;
+  std::array<bool, 6> own_locks_{};  // the locks to restore at the release
+  double release_time_ = 0.0;
+  Vec3 release_v_ = Vec3::Zero(), release_omega_ = Vec3::Zero();
   double restitution_ = 0.8, friction_ = 0.0;
   double added_mass_ = 0.0;
   Vec3 last_accel_ = Vec3::Zero();

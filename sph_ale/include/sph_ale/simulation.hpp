@@ -33,6 +33,9 @@ class RunExtension {
   virtual void write_frame(const Solver& solver, const std::string& dir, bool vtk) = 0;
   // A problem in the extension's state after a step (non-finite, out of the domain).
   virtual std::optional<std::string> check_state(const Solver& solver) const = 0;
+  // A reason to end the run early and normally (status "stopped", exit code 0), checked
+  // after every step; none by default.
+  virtual std::optional<std::string> stop_reason(const Solver&) const { return std::nullopt; }
   // Added to summary.json: metrics[key] = value for each item.
   virtual nlohmann::json metrics(const Solver& solver) const = 0;
 };
