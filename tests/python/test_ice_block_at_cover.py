@@ -49,7 +49,7 @@ def _sweep_module(repo_root):
 def test_block_below_the_criteria_stays_and_above_is_drawn_under(repo_root, sph_ale_exe, tmp_path, fd, expected):
     """s = 0.5 (the example's density ratio), t/H = 0.3: the criteria put the change at
     F_D 0.745 (Ashton) to 0.99 (Pariset & Hausser); the example at dx 0.01 m puts it
-    between 1.0 and 1.25. Here dx 0.015 m (4 particles across the block), held 2 s while
+    between 1.1 and 1.25. Here dx 0.015 m (4 particles across the block), held 2 s while
     the flow spins up, to 5 s. Measured (2026-12-25): F_D 0.5 stays, turned by at most
     0.7 deg, at x = 0.440 m; F_D 1.5 is drawn under 0.36 s after its release (turned
     107.5 deg), where the run stops (its stop box). 24 + 19 s."""
