@@ -43,6 +43,10 @@ bool across_within(const OpenBoundarySpec& o, const Vec3& x, int dim, double mar
 void Solver::add_open_boundaries() {
   const double g = config_.gravity.norm();
   const Vec3 up = g > 0.0 ? Vec3(-config_.gravity / g) : Vec3::Zero();
+  // the steady outflow velocity of the absorbing outflows (absorb_outgoing_waves): the
+  // inflows' discharge over the absorbing outflows' wetted area, the part of each below its
+  // level (all of it for an outflow under a cover, whose top lies below the level)
+  double inflow_rate = 0.0, wetted = 0.0;
   for (const OpenBoundarySpec& o : config_.open_boundaries) {
     const bool inflow = o.kind == OpenBoundarySpec::Kind::Inflow;
     const int owner = elements_.add_owner(o.name);
@@ -68,22 +72,13 @@ void Solver::add_open_boundaries() {
     const double bottom = std::min(o.min.dot(up), o.max.dot(up));
     const double height = std::abs((o.max - o.min).dot(up));
     // absorbing: an outflow with a vertical extent (a horizontal one keeps its level)
-    outflow_waves_.push_back({!inflow && o.absorbing && height > 0.0, std::max(o.level - bottom, 0.0), o.level});
-  }
-  // the steady outflow velocity of the absorbing outflows (absorb_outgoing_waves): the
-  // inflows' discharge over the absorbing outflows' wetted area, the part of each below its
-  // level (all of it for an outflow under a cover, whose top lies below the level)
-  double inflow_rate = 0.0, wetted = 0.0;
-  for (std::size_t k = 0; k < config_.open_boundaries.size(); ++k) {
-    const OpenBoundarySpec& o = config_.open_boundaries[k];
+    const OutflowWave wave{!inflow && o.absorbing && height > 0.0, std::max(o.level - bottom, 0.0), o.level};
+    outflow_waves_.push_back(wave);
     double area = 1.0;
     for (int d = 0; d < config_.dimension; ++d)
       if (d != o.axis) area *= o.max[d] - o.min[d];
-    if (o.kind == OpenBoundarySpec::Kind::Inflow) inflow_rate += o.speed * area;
-    if (outflow_waves_[k].absorbing) {
-      const double height = std::abs((o.max - o.min).dot(up));
-      wetted += area * std::min(outflow_waves_[k].depth, height) / height;
-    }
+    if (inflow) inflow_rate += o.speed * area;
+    if (wave.absorbing) wetted += area * std::min(wave.depth, height) / height;
   }
   absorbing_steady_velocity_ = wetted > 0.0 ? inflow_rate / wetted : 0.0;
 }
