@@ -23,6 +23,8 @@
 #include "neighbor.h"
 #include "scene.hpp"
 #include "sph_ale/simulation.hpp"
+#include "sph_ale/solid_regions.hpp"
+#include "sph_ale/stl_reader.hpp"
 #include "sph_ale/thread_count.hpp"
 #include "sph_ale/wall_geometry.hpp"
 #include "tri_mesh.h"
@@ -235,6 +237,7 @@ std::vector<coupling::Triangle> FixSphAle::mesh_triangles(std::size_t k) {
 }
 
 void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
+  sph_ale::SolidRegions solids;  // closed meshes with the fluid outside: no fluid inside them
   for (std::size_t k = 0; k < settings_.walls.size(); ++k) {
     const MeshWallArg& w = settings_.walls[k];
     if (dim_ != 3) fail("wall '" + w.mesh_id + "': mesh walls need dimension 3");
@@ -253,6 +256,7 @@ void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
       // gathered again at every coupling (a mesh is small next to the fluid). Each triangle
       // is counted (CSV, summary) by the rank whose box holds its centroid.
       tris = gathered_mesh_triangles(k, ids);
+      add_if_solid(solids, tris);
       if (!mesh->isMoving()) {
         const double support = solver_->kernel().support();
         std::vector<coupling::Triangle> near;
@@ -269,6 +273,8 @@ void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
         ids = std::move(near_ids);
       }
       owned = triangles_owned(tris);
+    } else {
+      add_if_solid(solids, tris);
     }
     meshes_.add(elements, w.mesh_id, tris, config_.dx);
     mesh_triangle_ids_.push_back(std::move(ids));
@@ -280,6 +286,18 @@ void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
       mesh_csv_.back().precision(10);
     }
   }
+  // the scene's obstacles were carved before the decomposition (the same count on every
+  // rank), the meshes after it (each rank its own): summed over the ranks, both once
+  const std::size_t scene_part = solver_->removed_inside_walls();
+  const std::size_t mesh_part = solver_->remove_fluid_inside(solids);
+  removed_inside_walls_ = (comm->me == 0 ? scene_part : 0) + mesh_part;
+}
+
+// A whole mesh (every rank's triangles, normals into the fluid) that is closed and faces
+// outwards (positive enclosed volume) is a solid: the fluid blocks' particles inside it go.
+void FixSphAle::add_if_solid(sph_ale::SolidRegions& solids, const std::vector<coupling::Triangle>& whole) {
+  sph_ale::TriangleMesh m{whole};
+  if (m.is_closed() && m.signed_volume() > 0.0) solids.add_closed_mesh(whole);
 }
 
 std::vector<Kinematics> FixSphAle::sync_bodies() {
@@ -504,15 +522,17 @@ void FixSphAle::build_fluid() {
   fluid_pvd_ = std::make_unique<sph_ale::PvdSeries>(config_.out_dir, "fluid", "vtu");
   walls_pvd_ = std::make_unique<sph_ale::PvdSeries>(config_.out_dir, "walls", "vtp");
   next_frame_time_ = dem_time();
-  long long counts[2] = {static_cast<long long>(solver_->owned()), static_cast<long long>(removed_inside_bodies_)};
-  MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_LONG_LONG, MPI_SUM, world);
+  long long counts[3] = {static_cast<long long>(solver_->owned()), static_cast<long long>(removed_inside_bodies_),
+                         static_cast<long long>(removed_inside_walls_)};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 3, MPI_LONG_LONG, MPI_SUM, world);
   char line[640];
   std::snprintf(line, sizeof line,
                  "fix sph/ale: %lld fluid particles (dx %g m, c0 %g m/s, gravity %g %g %g m/s^2), %zu surface elements (rank 0), "
+                 "%lld fluid particles inside solid walls removed, "
                  "%zu bodies (%lld fluid particles inside them removed), coupling every %ld steps, "
                  "%d MPI rank(s), output in %s\n",
                  static_cast<long long>(counts[0]), config_.dx, solver_->eos().c0, config_.gravity[0],
-                 config_.gravity[1], config_.gravity[2], solver_->elements().size(),
+                 config_.gravity[1], config_.gravity[2], solver_->elements().size(), counts[2],
                  bodies_.size(), counts[1], settings_.every, comm->nprocs, config_.out_dir.c_str());
   info(line);
 }
@@ -678,13 +698,14 @@ void FixSphAle::write_summary() const {
     if (owned[e] && E.owner[e] < static_cast<int>(wall_owners_))
       for (int d = 0; d < 3; ++d) wall_force[3 * E.owner[e] + d] += E.force[e][d];
   double penetration_depth = solver_->wall_penetration_max_depth();
-  long long counts[4] = {static_cast<long long>(solver_->owned()), static_cast<long long>(removed_inside_bodies_),
+  long long counts[5] = {static_cast<long long>(solver_->owned()), static_cast<long long>(removed_inside_bodies_),
                          static_cast<long long>(solver_->wall_penetrations()),
-                         static_cast<long long>(solver_->trapped_particles_removed())};
+                         static_cast<long long>(solver_->trapped_particles_removed()),
+                         static_cast<long long>(removed_inside_walls_)};
   double trapped_mass = solver_->trapped_mass_removed();
   MPI_Allreduce(MPI_IN_PLACE, wall_force.data(), static_cast<int>(wall_force.size()), MPI_DOUBLE, MPI_SUM, world);
   MPI_Allreduce(MPI_IN_PLACE, &penetration_depth, 1, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(MPI_IN_PLACE, counts, 4, MPI_LONG_LONG, MPI_SUM, world);
+  MPI_Allreduce(MPI_IN_PLACE, counts, 5, MPI_LONG_LONG, MPI_SUM, world);
   MPI_Allreduce(MPI_IN_PLACE, &trapped_mass, 1, MPI_DOUBLE, MPI_SUM, world);
   const std::vector<sph_ale::OpenBoundaryTotals> open = solver_->open_boundary_totals();  // collective
   if (comm->me != 0) return;
@@ -738,6 +759,7 @@ void FixSphAle::write_summary() const {
         {"fluid_mass", tot.mass},
         {"particle_mass_spread", sph_ale::particle_mass_spread_json(tot)},
         {"fluid_particles_removed_inside_bodies", counts[1]},
+        {"fluid_particles_removed_inside_walls", counts[4]},
         {"wall_penetrations", counts[2]},
         {"wall_penetration_max_depth_m", penetration_depth},
         {"particles_removed_in_closing_films", counts[3]},  // numerics.constant_mass only

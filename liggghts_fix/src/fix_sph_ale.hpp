@@ -33,6 +33,7 @@
 #include "fix_arguments.hpp"
 #include "sph_ale/domain_decomposition.hpp"
 #include "sph_ale/shared_element_sums.hpp"
+#include "sph_ale/solid_regions.hpp"
 #include "sph_ale/solver.hpp"
 #include "sph_ale/vtk_output.hpp"
 
@@ -64,6 +65,7 @@ class FixSphAle : public LAMMPS_NS::Fix {
   std::vector<char> owned_elements() const;
   sph_ale::SimConfig fluid_config();
   void add_mesh_walls(sph_ale::SurfaceElements& elements);
+  void add_if_solid(sph_ale::SolidRegions& solids, const std::vector<coupling::Triangle>& whole);
   // This rank's triangles of a mesh wall now (LIGGGHTS' local ones), normals into the fluid.
   std::vector<coupling::Triangle> mesh_triangles(std::size_t wall);
   std::vector<coupling::Triangle> gathered_mesh_triangles(std::size_t wall, std::vector<int>& ids);
@@ -105,6 +107,7 @@ class FixSphAle : public LAMMPS_NS::Fix {
   std::unique_ptr<sph_ale::PvdSeries> fluid_pvd_, walls_pvd_;
   double next_frame_time_ = 0.0;
   std::size_t removed_inside_bodies_ = 0;
+  std::size_t removed_inside_walls_ = 0;  // scene obstacles (rank 0's count) + closed mesh walls
   std::size_t couplings_ = 0;
   double fluid_wall_s_ = 0.0;
   std::chrono::steady_clock::time_point run_start_;

@@ -50,7 +50,8 @@ const std::vector<SectionSpec>& sections() {
       {.name = "fluid_block",
        .array = true,
        .description = "zero or more (a scene without fluid needs bodies); a block filled with "
-                      "particles on a lattice of spacing dx",
+                      "particles on a lattice of spacing dx, less those inside an obstacle (a wall "
+                      "with fluid_inside = false) or within dx/4 of it",
        .resize = [](Scene& c, std::size_t n) { c.blocks.resize(n); }},
       {.name = "wall",
        .array = true,

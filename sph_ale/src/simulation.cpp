@@ -314,6 +314,7 @@ RunOutcome run_simulation(const SimConfig& config, const std::string& scene_name
       {"cfl", cfg.cfl},
       {"order", cfg.order},
       {"particles", n_particles},
+      {"fluid_particles_removed_inside_walls", solver.removed_inside_walls()},
       {"mpi_ranks", ranks},
       {"surface_elements", solver.elements().size()},
       {"steps", solver.steps()},

@@ -14,6 +14,7 @@
 
 #include "sph_ale/domain_decomposition.hpp"
 #include "sph_ale/film_pressure.hpp"
+#include "sph_ale/solid_regions.hpp"
 #include "sph_ale/fluid_init.hpp"
 #include "sph_ale/rk3.hpp"
 #include "sph_ale/wall_gap_closure.hpp"
@@ -62,25 +63,30 @@ Solver::Solver(const SimConfig& config)
   fill_fluid_blocks(config_, eos_, particles_);
   if (particles_.size() == 0 && !config_.blocks.empty()) throw std::invalid_argument("the fluid blocks hold no particle at this dx");
 
+  SolidRegions solids;  // the obstacles' insides: no fluid starts there
   for (const WallSpec& w : config_.walls) {
     const int owner = elements_.add_owner(w.name);
     switch (w.kind) {
       case WallSpec::Kind::Box:
         add_box(elements_, owner, config_.dimension, w.min, w.max, w.fluid_inside, w.open_faces,
                 config_.dx, w.velocity);
+        if (!w.fluid_inside) solids.add_box(w.min, w.max, config_.dimension);
         break;
       case WallSpec::Kind::Polygon:
         add_polygon(elements_, owner, w.points, w.fluid_inside, config_.dx, w.velocity);
+        if (!w.fluid_inside) solids.add_polygon(w.points);
         break;
       case WallSpec::Kind::Stl: {
         TriangleMesh mesh = read_stl(w.file);
         for (auto& tri : mesh.triangles)
           for (Vec3& v : tri) v = v * w.scale + w.translate;
         add_triangle_mesh(elements_, owner, mesh, w.fluid_inside, config_.dx, w.velocity);
+        if (!w.fluid_inside && mesh.is_closed()) solids.add_closed_mesh(mesh.triangles);
         break;
       }
     }
   }
+  remove_fluid_inside(solids);
   add_open_boundaries();
   element_x0_ = elements_.x;
 
@@ -99,6 +105,14 @@ void Solver::set_decomposition(DomainDecomposition* decomposition) {
   if (!decomp_) return;
   decomp_->keep_owned(particles_);
   n_owned_ = particles_.size();
+}
+
+std::size_t Solver::remove_fluid_inside(const SolidRegions& solids) {
+  if (solids.empty()) return 0;
+  const double margin = 0.25 * config_.dx;
+  const std::size_t removed = remove_particles([&](const Vec3& p) { return solids.contains(p, margin); });
+  removed_inside_walls_ += removed;
+  return removed;
 }
 
 std::size_t Solver::remove_particles(const std::function<bool(const Vec3&)>& remove) {

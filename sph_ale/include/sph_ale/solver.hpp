@@ -68,6 +68,7 @@ struct FluidTotals {
 };
 
 class DomainDecomposition;
+class SolidRegions;
 
 // What an open boundary has passed so far (solver_open_boundaries.cpp): particles and mass
 // created at an inflow, or removed behind an outflow, since the start.
@@ -115,6 +116,11 @@ class Solver {
   // Removes the owned particles for which remove(x) is true (between steps, e.g. where a
   // new body appears); returns how many.
   std::size_t remove_particles(const std::function<bool(const Vec3&)>& remove);
+  // Removes the owned particles inside the solids or within dx/4 of their surfaces
+  // (solid_regions.hpp); the constructor does it for the scene's obstacles, the LIGGGHTS fix
+  // for its closed mesh walls. Returns how many; removed_inside_walls() counts them all.
+  std::size_t remove_fluid_inside(const SolidRegions& solids);
+  std::size_t removed_inside_walls() const { return removed_inside_walls_; }
 
   double time() const { return time_; }
   std::size_t steps() const { return steps_; }
@@ -295,6 +301,7 @@ class Solver {
   ElementReduction element_reduction_;
   const std::vector<std::uint64_t>* element_order_ = nullptr;
   std::size_t n_owned_ = 0;
+  std::size_t removed_inside_walls_ = 0;  // remove_fluid_inside, this rank
   bool parallel_ = true;
   double time_ = 0.0;
   std::size_t steps_ = 0;
