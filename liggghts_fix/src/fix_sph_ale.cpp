@@ -293,11 +293,17 @@ void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
   removed_inside_walls_ = (comm->me == 0 ? scene_part : 0) + mesh_part;
 }
 
-// A whole mesh (every rank's triangles, normals into the fluid) that is closed and faces
-// outwards (positive enclosed volume) is a solid: the fluid blocks' particles inside it go.
+// The fluid blocks start on the side a mesh wall's normals face: a whole mesh (every rank's
+// triangles, normals into the fluid) that is closed and faces outwards (positive enclosed
+// volume) loses the fluid inside it; an open one (a pier open at its foot on the bed) the
+// fluid behind its nearest facet, up to four kernel supports behind it. A closed mesh facing
+// inwards (a tank) keeps its fluid.
 void FixSphAle::add_if_solid(sph_ale::SolidRegions& solids, const std::vector<coupling::Triangle>& whole) {
   sph_ale::TriangleMesh m{whole};
-  if (m.is_closed() && m.signed_volume() > 0.0) solids.add_closed_mesh(whole);
+  if (!m.is_closed())
+    solids.add_open_mesh(whole, 4.0 * solver_->kernel().support());
+  else if (m.signed_volume() > 0.0)
+    solids.add_closed_mesh(whole);
 }
 
 std::vector<Kinematics> FixSphAle::sync_bodies() {

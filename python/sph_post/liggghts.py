@@ -68,10 +68,10 @@ def trajectory_deviation(t, y, t_ref, y_ref, y_start) -> float:
     return float(np.max(np.abs(np.asarray(y)[keep] - yr)) / travel)
 
 
-def read_dump(path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """A LIGGGHTS text ``dump custom`` (sorted by id, the same atoms in every frame):
-    (times as step numbers, {column: array of shape (frames, atoms)})."""
-    steps, frames, columns = [], [], None
+def read_dump_frames(path) -> tuple[np.ndarray, list[dict[str, np.ndarray]]]:
+    """A LIGGGHTS text ``dump custom``, frame by frame (atoms may come and go): (times as
+    step numbers, one {column: array over that frame's atoms} per frame)."""
+    steps, frames = [], []
     lines = Path(path).read_text().splitlines()
     i = 0
     while i < len(lines):
@@ -82,9 +82,17 @@ def read_dump(path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
             while not lines[j].startswith("ITEM: ATOMS"):
                 j += 1
             columns = lines[j].split()[2:]
-            frames.append(np.loadtxt(lines[j + 1:j + 1 + n], ndmin=2))
+            rows = (np.loadtxt(lines[j + 1:j + 1 + n], ndmin=2) if n else np.empty((0, len(columns))))
+            frames.append({c: rows[:, k] for k, c in enumerate(columns)})
             i = j + 1 + n
         else:
             i += 1
-    data = np.array(frames)
-    return np.array(steps), {c: data[:, :, k] for k, c in enumerate(columns or [])}
+    return np.array(steps), frames
+
+
+def read_dump(path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """A LIGGGHTS text ``dump custom`` (sorted by id, the same atoms in every frame):
+    (times as step numbers, {column: array of shape (frames, atoms)})."""
+    steps, frames = read_dump_frames(path)
+    columns = list(frames[0]) if frames else []
+    return steps, {c: np.array([f[c] for f in frames]) for c in columns}

@@ -114,3 +114,27 @@ TEST(SolidRegions, ALatticeRowOnAFaceGoesWithTheSolid) {
   Solver s(c);
   EXPECT_EQ(s.removed_inside_walls(), 2u * 2u * 6u);  // x 0.425 and 0.475
 }
+
+TEST(SolidRegions, AnOpenMeshKeepsTheFluidOnTheSideItsNormalsFace) {
+  // a pier open at its foot (the box's five faces above z = 0): inside it is solid, beside
+  // it, past its corners and under a plate's edge is fluid
+  std::vector<Tri> pier;
+  for (const Tri& t : box_mesh(Vec3(0.4, 0.2, 0.0), Vec3(0.5, 0.3, 0.5)))
+    if (!(t[0].z() == 0.0 && t[1].z() == 0.0 && t[2].z() == 0.0)) pier.push_back(t);
+  ASSERT_EQ(pier.size(), 10u);
+  SolidRegions solids;
+  solids.add_open_mesh(pier, 0.3);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 0.7);
+  for (int k = 0; k < 20000; ++k) {
+    const Vec3 p(u(rng), u(rng), 0.45 * u(rng));
+    EXPECT_EQ(solids.contains(p, 0.0), in_box(p, Vec3(0.4, 0.2, 0.0), Vec3(0.5, 0.3, 0.5), 0.0)) << p.transpose();
+  }
+  // a plate facing up (z = 0, normal +z): below it within its footprint is solid, not beside it
+  SolidRegions plate;
+  plate.add_open_mesh({{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0)}, {Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)}}, 0.2);
+  EXPECT_TRUE(plate.contains(Vec3(0.5, 0.5, -0.1), 0.0));
+  EXPECT_FALSE(plate.contains(Vec3(0.5, 0.5, 0.1), 0.0));
+  EXPECT_FALSE(plate.contains(Vec3(1.1, 0.5, -0.1), 0.0));
+  EXPECT_FALSE(plate.contains(Vec3(0.5, 0.5, -0.3), 0.0));  // beyond the reach
+}

@@ -8,7 +8,10 @@
 //   - a closed triangle mesh with the fluid outside (outward normals): the points from which a
 //     ray crosses an odd number of facets (Jordan's parity; the ray's direction is skewed so
 //     that it meets no edge of an axis-aligned mesh);
-// A tank (fluid_inside = true) or an open mesh (a plate) has no inside and removes nothing.
+//   - an open triangle mesh (a pier standing on a bed, open at its foot): the points behind
+//     their nearest facet, (p - x_f) . n_f < 0, where that facet's nearest point lies inside
+//     it (not on an edge) and within `reach`: the fluid starts on the side the normals face.
+// A tank (fluid_inside = true) has no inside and removes nothing.
 #pragma once
 #include <array>
 #include <vector>
@@ -22,6 +25,7 @@ class SolidRegions {
   void add_box(const Vec3& min, const Vec3& max, int dimension);
   void add_polygon(const std::vector<Vec3>& points);  // 2D, closed by its last edge
   void add_closed_mesh(const std::vector<std::array<Vec3, 3>>& triangles);
+  void add_open_mesh(const std::vector<std::array<Vec3, 3>>& triangles, double reach);
   bool empty() const { return boxes_.empty() && polygons_.empty() && meshes_.empty(); }
 
   // True when p lies inside one of the solids or within `margin` of its surface.
@@ -34,8 +38,12 @@ class SolidRegions {
   };
   struct Mesh {
     std::vector<std::array<Vec3, 3>> triangles;
-    Vec3 lo, hi;  // bounding box
+    Vec3 lo, hi;         // bounding box
+    double reach = 0.0;  // open meshes: how far behind a facet a point is solid
+    bool closed = true;
   };
+  static Mesh make_mesh(const std::vector<std::array<Vec3, 3>>& triangles);
+  static bool behind_nearest_facet(const Mesh& m, const Vec3& p, double margin);
   std::vector<Box> boxes_;
   std::vector<std::vector<Vec3>> polygons_;
   std::vector<Mesh> meshes_;
