@@ -77,17 +77,27 @@ TEST(SolidRegions, APolygonHoldsItsInside) {
   EXPECT_TRUE(solids.contains(Vec3(1.05, 0.25, 0), 0.06));
 }
 
-TEST(SolidRegions, AnObstacleBoxTakesTheFluidInsideIt) {
-  // a 1 m x 0.5 m x 0.3 m block at dx 0.05 m (20 x 10 x 6 particles) with a pier, the box
-  // x 0.4-0.5, y 0.2-0.3, standing through it: the 2 x 2 x 6 particles inside it go
-  const double dx = 0.05;
-  SimConfig c = test_scenes::free_block(3, dx, Vec3(1.0, 0.5, 0.3));
+namespace {
+
+// A 1 m x 0.5 m x 0.3 m block at dx 0.05 m (20 x 10 x 6 particles) with an obstacle box
+// (a pier) from (x0, 0.2, -0.1) to (0.5, 0.3, 0.5) standing through it.
+SimConfig block_with_pier(double x0) {
+  SimConfig c = test_scenes::free_block(3, 0.05, Vec3(1.0, 0.5, 0.3));
   WallSpec pier;
   pier.name = "pier";
-  pier.min = Vec3(0.4, 0.2, -0.1);
+  pier.min = Vec3(x0, 0.2, -0.1);
   pier.max = Vec3(0.5, 0.3, 0.5);
   pier.fluid_inside = false;
   c.walls.push_back(pier);
+  return c;
+}
+
+}  // namespace
+
+TEST(SolidRegions, AnObstacleBoxTakesTheFluidInsideIt) {
+  // the pier x 0.4-0.5, y 0.2-0.3: the 2 x 2 x 6 particles inside it go
+  SimConfig c = block_with_pier(0.4);
+  const WallSpec& pier = c.walls.back();
   Solver s(c);
   EXPECT_EQ(s.particles().size(), 20u * 10u * 6u - 2u * 2u * 6u);
   EXPECT_EQ(s.removed_inside_walls(), 24u);
@@ -103,15 +113,7 @@ TEST(SolidRegions, AnObstacleBoxTakesTheFluidInsideIt) {
 
 TEST(SolidRegions, ALatticeRowOnAFaceGoesWithTheSolid) {
   // an obstacle whose face x = 0.425 carries the particles x = 0.425: within dx/4 of it
-  const double dx = 0.05;
-  SimConfig c = test_scenes::free_block(3, dx, Vec3(1.0, 0.5, 0.3));
-  WallSpec pier;
-  pier.name = "pier";
-  pier.min = Vec3(0.425, 0.2, -0.1);
-  pier.max = Vec3(0.5, 0.3, 0.5);
-  pier.fluid_inside = false;
-  c.walls.push_back(pier);
-  Solver s(c);
+  Solver s(block_with_pier(0.425));
   EXPECT_EQ(s.removed_inside_walls(), 2u * 2u * 6u);  // x 0.425 and 0.475
 }
 
