@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -63,18 +64,24 @@ def main(argv=None) -> int:
         ax.set_ylabel("y (m)")
         ax.set_title(title, fontsize=9)
         ax = axes[1, k]
-        ax.plot(r["t_dump"], r["upstream"], label="floes upstream of the piers")
+        ax.plot(r["t_dump"], r["upstream"], label="floes not past the piers (centre < downstream faces + d/2)")
         ax.plot(r["loads"]["t"], r["loads"]["passed"], label="floes passed (sink)")
         ax.set_xlabel("t (s)")
         ax.set_ylabel("floes")
         ax.legend(fontsize=8)
         ax = axes[2, k]
         ax.plot(r["t_fluid"], r["pier_fluid"][:, :, 0].sum(axis=1), label="fluid on the piers, x (frame means)")
-        ax.plot(r["loads"]["t"], r["loads"]["contact_fx"], label="floes' contact on the piers, x", lw=0.8)
+        ax.plot(r["loads"]["t"], r["ice_load_x"], label="floes' contact on the piers (ice load), x", lw=0.8)
         ax.axhline(prm["piers"] * r["pier_drag_estimate"], color="grey", ls="--", lw=1,
                    label="n 0.5 rho Cd b H U^2, Cd = 2")
+        # the first half second holds the start's water hammer (rho0 c0 U on the upstream faces)
+        late = r["t_fluid"] >= 0.5
+        top = max(float(np.max(r["pier_fluid"][late, :, 0].sum(axis=1), initial=0.0)),
+                  float(np.max(r["ice_load_x"], initial=0.0)), prm["piers"] * r["pier_drag_estimate"])
+        ax.set_ylim(min(0.0, float(np.min(r["ice_load_x"], initial=0.0))), 1.3 * top)
         ax.set_xlabel("t (s)")
         ax.set_ylabel("force (N)")
+        ax.set_title("from 0.5 s (the start's water hammer is off the scale)", fontsize=8)
         ax.legend(fontsize=8)
         h = piers.headline(r)
         h["run"] = str(run)
@@ -83,7 +90,7 @@ def main(argv=None) -> int:
     a.out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(a.out.with_suffix(".png"), dpi=110)
     keys = ["run", "floe_gap_ratio", "floes", "passed", "final_upstream", "outcome", "t_end",
-            "fluid_fx_mean", "contact_fx_mean", "contact_fx_max", "pier_drag_estimate",
+            "fluid_fx_mean", "ice_fx_mean", "ice_fx_max", "pier_drag_estimate",
             "level_up_mean", "level_down_mean"]
     with open(a.out.with_suffix(".csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")

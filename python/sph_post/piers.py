@@ -1,14 +1,14 @@
 """Ice floes at a row of bridge piers (examples/ice_floes_at_piers): what a run's output says.
 
-A run directory holds params.json (run.py), loads.csv (in.piers: the floes' contact force on
-the piers, floes passed), floes.dump (the floes' positions and velocities), mesh_piers.csv
+A run directory holds params.json (run.py), loads.csv (in.piers: the piers' contact force on
+the floes, whose opposite is the ice load on the piers; floes passed), floes.dump (the floes' positions and velocities), mesh_piers.csv
 (the fix: the fluid's load on each pier triangle, 10 per pier in order) and the fluid frames.
 
-Outcome of a run (classify): the floes that reach the piers either all pass ("passed"), or
-some are still upstream of the piers at the end and have stopped there, moving at less
-than a tenth of the inflow speed ("jammed"; the held floes carry the drag of the flow to
-the piers: the ice load). A run that ends with floes still drifting towards the piers is
-"arriving".
+Outcome of a run (classify): the floes either all clear the row of piers ("passed": every
+centre past the piers' downstream faces by d/2), or some have not cleared it at the end and
+have stopped, their mean speed below a tenth of the inflow speed ("jammed": in front of the
+piers or wedged in a gap; they carry the drag of the flow to the piers, the ice load). A run
+that ends with floes still moving towards or through the row is "arriving".
 """
 from __future__ import annotations
 
@@ -66,12 +66,13 @@ def analyse(out: str | Path, window: float = 2.0, levels: bool = True) -> dict:
     loads = read_print_csv(out / "loads.csv")
     steps, frames = read_dump_frames(out / "floes.dump")
     t_dump = steps * DEM_STEP
-    upstream = np.array([np.sum(f["x"] < xp) for f in frames])
-    # a floe is "held" once it has reached the piers' row: its front within d/2 of their faces
-    held_mask = [(f["x"] + 0.5 * prm["floe_diameter"] > xp - 0.5 * prm["floe_diameter"]) & (f["x"] < xp)
-                 for f in frames]
-    held = np.array([np.sum(m) for m in held_mask])
-    speed_up = np.array([np.mean(f["vx"][f["x"] < xp]) if np.any(f["x"] < xp) else np.nan
+    d = prm["floe_diameter"]
+    clear = xp + b + 0.5 * d  # a floe whose centre is past this has cleared the row of piers
+    upstream = np.array([np.sum(f["x"] < clear) for f in frames])
+    # a floe is "at the piers" once its front is within d/2 of their faces and it has not
+    # cleared them (in front of a pier, or wedged in a gap)
+    held = np.array([np.sum((f["x"] > xp - d) & (f["x"] < clear)) for f in frames])
+    speed_up = np.array([np.mean(f["vx"][f["x"] < clear]) if np.any(f["x"] < clear) else np.nan
                          for f in frames])
     t_f, f_fluid = pier_fluid_loads(out, prm["piers"])
     t_end = float(loads["t"][-1])
@@ -84,8 +85,11 @@ def analyse(out: str | Path, window: float = 2.0, levels: bool = True) -> dict:
         "passed": int(round(loads["passed"][-1])),
         "t_dump": t_dump, "upstream": upstream, "held": held, "speed_upstream": speed_up,
         "loads": loads, "t_fluid": t_f, "pier_fluid": f_fluid,
-        "contact_fx_mean": float(np.mean(loads["contact_fx"][w_load])),
-        "contact_fx_max": float(np.max(loads["contact_fx"])),
+        # loads.csv has the piers' contact force on the floes; the ice load on the piers is its
+        # opposite (positive downstream)
+        "ice_load_x": -loads["contact_fx"],
+        "ice_fx_mean": float(np.mean(-loads["contact_fx"][w_load])),
+        "ice_fx_max": float(np.max(-loads["contact_fx"])),
         "fluid_fx_mean": float(np.mean(f_fluid[w_fluid, :, 0].sum(axis=1))),
         "fluid_fx_per_pier_mean": np.mean(f_fluid[w_fluid, :, 0], axis=0),
         "final_upstream": int(upstream[-1]),
@@ -119,7 +123,7 @@ def classify(r: dict) -> str:
 def headline(r: dict) -> dict:
     """The run's numbers as plain JSON (run.py prints it, plot.py writes it beside the plot)."""
     keys = ("t_end", "floes", "passed", "final_upstream", "final_speed_upstream", "outcome",
-            "contact_fx_mean", "contact_fx_max", "fluid_fx_mean", "pier_drag_estimate",
+            "ice_fx_mean", "ice_fx_max", "fluid_fx_mean", "pier_drag_estimate",
             "level_up_mean", "level_down_mean")
     h = {k: r[k] for k in keys if k in r}
     h["fluid_fx_per_pier_mean"] = [float(v) for v in r["fluid_fx_per_pier_mean"]]
