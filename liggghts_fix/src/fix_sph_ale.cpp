@@ -237,7 +237,7 @@ std::vector<coupling::Triangle> FixSphAle::mesh_triangles(std::size_t k) {
 }
 
 void FixSphAle::add_mesh_walls(sph_ale::SurfaceElements& elements) {
-  sph_ale::SolidRegions solids;  // closed meshes with the fluid outside: no fluid inside them
+  sph_ale::SolidRegions solids;  // the meshes' solid sides: no fluid starts there (add_if_solid)
   for (std::size_t k = 0; k < settings_.walls.size(); ++k) {
     const MeshWallArg& w = settings_.walls[k];
     if (dim_ != 3) fail("wall '" + w.mesh_id + "': mesh walls need dimension 3");

@@ -30,7 +30,7 @@ from sph_post import runner  # noqa: E402
 # --durations list that scripts/run-tests.sh prints.
 SLOWEST_FIRST = (
     "test_falling_squares_example.py",  # 563 s (three runs side by side)
-    "test_open_channel.py",  # 283 s (227 s + the half-covered channel, 2026-12-25)
+    "test_open_channel.py",  # 283 s before its runs were cut to 10 / 4 / 3 s (2026-12-25)
     "test_hydrostatic.py",  # 281 s
     "test_falling_squares.py",  # 140 s
     "test_liggghts_floating_spheres.py",  # 92 s

@@ -1,12 +1,13 @@
 """Open boundaries (DESIGN.md 3; sph_ale/src/solver_open_boundaries.cpp): uniform flow in a
 2D open channel, examples/open_channel/channel.toml (depth H = 0.4 m, U = 0.5 m/s, bed 2 m
-long, frictionless, dx = 0.02 m, 12 s: six flushes of the channel).
+long, frictionless, dx = 0.02 m, 10 s: five flushes of the channel; the example runs 12 s).
 
 The inviscid steady state is the uniform state itself, so the references are exact: depth H,
 velocity U, bed pressure rho0 g H, mass flux rho0 U H = 200 kg/(m s). Means are taken over
-8-12 s, after the start-up and one period of the channel's slowest standing wave (4 L /
-sqrt(g H) = 4.0 s: the inflow imposes a velocity and reflects it; the absorbing outflow lets
-it leave). Measured 2026-12-17 (fourth session) in the comments.
+6-10 s, after the start-up and more than one period of the channel's slowest standing wave
+(4 L / sqrt(g H) = 4.0 s: the inflow imposes a velocity and reflects it; the absorbing outflow
+lets it leave). Measured 2026-12-25 (twenty-first session; 8-12 s of a 12 s run until then,
+which read the same within the tolerances: depth -0.06 %, velocity -0.37 %, bed -0.94 %).
 """
 import json
 import subprocess
@@ -25,9 +26,9 @@ H, U = 0.4, 0.5
 def channel(run_scene, repo_root, tmp_path_factory):
     out = tmp_path_factory.mktemp("open_channel")
     _, summary = run_scene(repo_root / "examples/open_channel/channel.toml", out,
-                           sets=["output.progress=false"])
+                           sets=["output.progress=false", "numerics.t_end=10.0"])
     assert summary["status"] == "completed"
-    return analyse_channel(out, H, U), summary
+    return analyse_channel(out, H, U, window=(6.0, 10.0)), summary
 
 
 def test_mass_changes_only_by_the_particles_created_and_removed(channel):
@@ -36,26 +37,26 @@ def test_mass_changes_only_by_the_particles_created_and_removed(channel):
     assert abs(r["mass_balance_error"]) < 1e-10, r["mass_balance_error"]
     ob = summary["metrics"]["open_boundaries"]
     assert ob["inlet"]["kind"] == "inflow" and ob["outlet"]["kind"] == "outflow"
-    # one row of 20 particles each dx / U = 0.04 s: 6000 in 12 s (measured 5990)
-    assert abs(ob["inlet"]["particles"] - 6000) <= 30, ob
+    # one row of 20 particles each dx / U = 0.04 s: 5000 in 10 s (measured 4987)
+    assert abs(ob["inlet"]["particles"] - 5000) <= 30, ob
 
 
 def test_mass_fluxes_match_rho_u_h(channel):
     r, _ = channel
-    # measured +0.49 % in (the hydrostatic compression at c0 = 20 m/s is +0.49 %), +0.43 % out
+    # measured +0.22 % in, +0.02 % out (the hydrostatic compression at c0 = 20 m/s is +0.49 %)
     assert abs(r["rate_in_rel"]) < 0.01, r["rate_in"]
     assert abs(r["rate_out_rel"]) < 0.01, r["rate_out"]
-    # the particle count stays within 1.5 % of the initial 2000 (measured -0.8 / -0.1 %)
+    # the particle count stays within 1.5 % of the initial 2000 (measured -0.6 / -0.1 %)
     assert -0.015 < r["particles_min_rel"] and r["particles_max_rel"] < 0.015, r
 
 
 def test_depth_velocity_and_pressure_stay_uniform(channel):
     r, _ = channel
-    # means over 8-12 s: depth -0.09 %, velocity -0.37 %, bed pressure -0.27 % (measured)
+    # means over 6-10 s: depth -0.35 %, velocity -0.68 %, bed pressure -0.47 % (measured)
     assert abs(r["depth_mean_rel"]) < 0.01, r["depth_mean"]
     assert abs(r["velocity_mean_rel"]) < 0.01, r["velocity_mean"]
     assert abs(r["bed_pressure_rel"]) < 0.01, r["bed_pressure"]
-    # every frame: depth within 0.73 %, velocity within 1.43 % (what is left of the start-up)
+    # every frame of 6-10 s: depth within 0.81 %, velocity within 1.60 % (what is left of the start-up)
     assert r["depth_max_rel"] < 0.02, r["depth_max_rel"]
     assert r["velocity_max_rel"] < 0.03, r["velocity_max_rel"]
 
@@ -247,20 +248,21 @@ def test_particle_shifting_leaves_the_open_boundaries_alone(run_scene, repo_root
     shift moved them against the flow. Measured over the full 12 s (2026-12-24): before,
     5386 particles created instead of 6000, depth and fluxes 12-13 % off; after, 5990,
     inflow +0.44 %, outflow +0.54 %, depth -0.21 %, velocity -0.32 %, bed -0.15 %. Here
-    4 s: one row each dx / U = 0.04 s is 2000 particles, and the mass balance to round-off."""
+    3 s: one row each dx / U = 0.04 s is 1500 particles (measured 1492), the mass balance
+    to round-off (2.6e-13), depth -0.23 % and inflow +0.75 % over 2-3 s (2026-12-25)."""
     _, summary = run_scene(repo_root / "examples/open_channel/channel.toml", tmp_path,
-                           sets=["output.progress=false", "numerics.t_end=4.0",
+                           sets=["output.progress=false", "numerics.t_end=3.0",
                                  "numerics.particle_shifting=0.03"])
     assert summary["status"] == "completed"
     ob = summary["metrics"]["open_boundaries"]
-    assert abs(ob["inlet"]["particles"] - 2000) <= 15, ob
-    r = analyse_channel(tmp_path, H, U, window=(3.0, 4.0))
+    assert abs(ob["inlet"]["particles"] - 1500) <= 15, ob
+    r = analyse_channel(tmp_path, H, U, window=(2.0, 3.0))
     assert abs(r["mass_balance_error"]) < 1e-10, r["mass_balance_error"]
     assert abs(r["depth_mean_rel"]) < 0.01 and abs(r["rate_in_rel"]) < 0.01, r
 
 
 
-COVERED = channel_2d(0.02, 6.0, """
+COVERED = channel_2d(0.02, 4.0, """
 [[fluid_block]]
 min = [0.0, 0.0]
 max = [1.0, 0.4]
@@ -305,10 +307,12 @@ def test_absorbing_outflow_under_a_cover_keeps_its_level(run_scene, tmp_path):
     over all of its height, so the steady outflow velocity its absorbing level refers to is
     U H / 0.3 m = 0.667 m/s, and in the steady state the level is the configured 0.4 m.
     Bernoulli without losses puts the upstream surface (U^2 H^2 / 0.3^2 - U^2) / 2g = 9.9 mm
-    above it. Measured 2026-12-25 (dx 0.02 m): level at 6 s 0.4024 m, rates over 3-6 s in
-    -1.05 %, out -0.07 % of rho U H. Before the wetted part was capped at the outflow's
+    above it. Measured 2026-12-25 (dx 0.02 m): level at 4 s 0.3985 m, rates over 3-4 s in
+    -1.10 %, out -0.38 % of rho U H (6 s until the twenty-first session: 0.4024 m, -1.05 /
+    -0.07 % over 3-6 s). Before the wetted part was capped at the outflow's
     height, the absorbing outflow took U H / 0.4 m = 0.5 m/s as steady and raised its level
-    against the flow: 0.4302 m, in -1.4 %, out -1.3 % (the upstream level rising with it)."""
+    against the flow: 0.4302 m at 6 s, in -1.4 %, out -1.3 % (the upstream level rising with
+    it; not re-run at 4 s)."""
     scene = tmp_path / "covered.toml"
     scene.write_text(COVERED)
     out = tmp_path / "out"
